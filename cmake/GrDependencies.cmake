@@ -1,0 +1,24 @@
+# Finds every external dependency through pkg-config. A missing one stops the configure step
+# with the Debian package that provides it (scripts/install-deps.sh installs them all).
+find_package(PkgConfig)
+if(NOT PKG_CONFIG_FOUND)
+  message(FATAL_ERROR "pkg-config not found: install the Debian package 'pkg-config' (or run scripts/install-deps.sh)")
+endif()
+
+function(gr_require target module debian_package)
+  pkg_check_modules(${target} QUIET IMPORTED_TARGET GLOBAL ${module})
+  if(NOT ${target}_FOUND)
+    message(FATAL_ERROR "gearrotor needs '${module}' (pkg-config): install the Debian package "
+                        "'${debian_package}' (apt-get install ${debian_package}) or run scripts/install-deps.sh")
+  endif()
+  message(STATUS "Found ${module} ${${target}_VERSION}")
+endfunction()
+
+gr_require(GR_YAML yaml-0.1 libyaml-dev)
+gr_require(GR_LAPACKE lapacke liblapacke-dev)
+gr_require(GR_BLAS openblas libopenblas-dev)
+gr_require(GR_JANSSON jansson libjansson-dev)
+if(GR_BUILD_TESTS)
+  gr_require(GR_CMOCKA cmocka libcmocka-dev)
+endif()
+find_library(GR_LIBM m REQUIRED)

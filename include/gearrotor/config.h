@@ -1,0 +1,64 @@
+/* gearrotor config: study files (YAML) and engineering units.
+ *
+ * A study file is YAML. Every error names file:line:column, the key path, the bad value and what
+ * is allowed; loading reports all problems it finds, not only the first. Values take units
+ * ("300 mm", "20 um", "3000 rpm", "20 deg", "1e8 N/m"); bare numbers are SI.
+ * The schema is documented in docs/study-format.md.
+ */
+#ifndef GEARROTOR_CONFIG_H
+#define GEARROTOR_CONFIG_H
+
+#include "gearrotor/core.h"
+#include "gearrotor/system.h"
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Physical quantities a study value can have; each key of the schema has one. */
+typedef enum {
+  GR_Q_DIMENSIONLESS = 0,
+  GR_Q_LENGTH,        /* m */
+  GR_Q_ANGLE,         /* rad */
+  GR_Q_MASS,          /* kg */
+  GR_Q_INERTIA,       /* kg m^2 */
+  GR_Q_DENSITY,       /* kg/m^3 */
+  GR_Q_PRESSURE,      /* Pa (moduli) */
+  GR_Q_STIFFNESS,     /* N/m */
+  GR_Q_DAMPING,       /* N s/m */
+  GR_Q_ROT_STIFFNESS, /* N m/rad */
+  GR_Q_ROT_DAMPING,   /* N m s/rad */
+  GR_Q_ANGULAR_SPEED, /* rad/s */
+  GR_Q_FREQUENCY,     /* Hz = 1/s */
+  GR_Q_TORQUE,        /* N m */
+  GR_Q_FORCE,         /* N */
+  GR_Q_POWER,         /* W */
+  GR_Q_ACCELERATION,  /* m/s^2 */
+  GR_Q_TIME,          /* s */
+  GR_Q_INVERSE_TIME,  /* 1/s (Rayleigh alpha) */
+  GR_Q_COUNT
+} gr_quantity;
+
+/* Name of a quantity and its SI unit, e.g. "length (m)". */
+const char *gr_quantity_name(gr_quantity q);
+
+/* Units accepted for a quantity, as a comma-separated list for error messages. */
+const char *gr_quantity_units(gr_quantity q);
+
+/* Parses "number [unit]" into SI. On failure returns GR_E_INPUT and writes the reason
+ * (e.g. "unit 'rpm' is an angular speed, not a length") into why. */
+gr_status gr_units_parse(const char *text, gr_quantity q, double *si, char *why, size_t why_len);
+
+/* Loads and validates a study file into sys (which the caller later frees with gr_system_free). */
+gr_status gr_config_load(const char *path, gr_system_t *sys, gr_error_t *err);
+
+/* Same, from text in memory; name is used as the file name in messages. */
+gr_status gr_config_load_string(const char *text, size_t len, const char *name, gr_system_t *sys,
+                                gr_error_t *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

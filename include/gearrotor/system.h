@@ -1,0 +1,193 @@
+/* gearrotor system description: what a study file says about the machine, in SI units.
+ *
+ * This is the output of the config module and the input of the model module. Every value is
+ * already converted to SI (m, kg, s, rad, N) and resolved: inertias computed from geometry where
+ * the file gave geometry, gear radii derived where the file did not give them. Each entity keeps
+ * the line/column of its definition in the study file (gr_source_t) so later stages can point
+ * the user at the right place when a value turns out to be unusable.
+ *
+ * Coordinates: every shaft axis is parallel to the global z axis; positions along a shaft are
+ * measured from the shaft's start (its first segment's left end). The driver shaft spins about +z.
+ */
+#ifndef GEARROTOR_SYSTEM_H
+#define GEARROTOR_SYSTEM_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define GR_NAME_MAX 64
+#define GR_PATH_MAX 1024
+
+/* Where an entity or value came from in the study file (1-based line and column; 0 = unknown). */
+typedef struct {
+  char file[GR_PATH_MAX];
+  int line;
+  int column;
+} gr_source_t;
+
+typedef struct {
+  char name[GR_NAME_MAX];
+  double youngs_modulus; /* E, Pa */
+  double shear_modulus;  /* G, Pa (given, or E / (2 (1 + nu))) */
+  double density;        /* rho, kg/m^3 */
+  gr_source_t src;
+} gr_material_t;
+
+typedef struct {
+  double length;         /* m */
+  double outer_diameter; /* m */
+  double inner_diameter; /* m, 0 for a solid shaft */
+  size_t material;       /* index into gr_system_t.materials */
+  size_t elements;       /* explicit element count; 0 = from the shaft's target element length */
+  gr_source_t src;
+} gr_segment_t;
+
+typedef struct {
+  char name[GR_NAME_MAX];
+  gr_segment_t *segments;
+  size_t n_segments;
+  double element_length; /* target element length for automatic meshing, m */
+  gr_source_t src;
+} gr_shaft_t;
+
+/* A rigid disk (coupling, flywheel, impeller) on a shaft. */
+typedef struct {
+  char name[GR_NAME_MAX];
+  size_t shaft;
+  double position;          /* m from the shaft start */
+  double mass;              /* kg */
+  double polar_inertia;     /* Ip, kg m^2 */
+  double diametral_inertia; /* Id, kg m^2 */
+  /* Geometry, when the file gave it (used for inertias and for rendering); 0 if not given. */
+  double outer_diameter, inner_diameter, width;
+  gr_source_t src;
+} gr_disk_t;
+
+typedef enum { GR_HAND_RIGHT = 0, GR_HAND_LEFT = 1, GR_HAND_SPUR = 2 } gr_hand;
+
+typedef struct {
+  char name[GR_NAME_MAX];
+  size_t shaft;
+  double position;          /* m from the shaft start: the mid-face plane */
+  double mass;              /* kg */
+  double polar_inertia;     /* Ip, kg m^2 */
+  double diametral_inertia; /* Id, kg m^2 */
+  int teeth;
+  double normal_module;             /* m_n, m */
+  double helix_angle;               /* beta at the pitch cylinder, rad, >= 0 */
+  gr_hand hand;                     /* GR_HAND_SPUR when helix_angle == 0 */
+  double normal_pressure_angle;     /* alpha_n, rad */
+  double transverse_pressure_angle; /* alpha_t, rad: atan(tan alpha_n / cos beta) */
+  double base_helix_angle;          /* beta_b, rad: atan(tan beta cos alpha_t) */
+  double pitch_radius;              /* r_p = z m_n / (2 cos beta), m */
+  double base_radius;               /* r_b, m: given, or r_p cos alpha_t */
+  bool base_radius_given;      /* true when the file set base_radius (may disagree with r_p cos alpha_t) */
+  double face_width;           /* b, m */
+  double addendum_coefficient; /* h_a / m_n, default 1.0 */
+  double dedendum_coefficient; /* h_f / m_n, default 1.25 */
+  double bore_diameter;        /* m (defaults to the shaft's outer diameter there) */
+  double eccentricity;         /* unbalance eccentricity e, m (used by the time response) */
+  double unbalance_phase;      /* rad */
+  gr_source_t src;
+} gr_gear_t;
+
+typedef enum { GR_BEARING_LINEAR = 0 } gr_bearing_law;
+
+/* A bearing joining a shaft node to ground. Coefficients are SI; cross terms may be
+ * non-symmetric (fluid-film style). The tilting stiffness acts on both tilts (theta_x, theta_y). */
+typedef struct {
+  char name[GR_NAME_MAX];
+  size_t shaft;
+  double position; /* m from the shaft start */
+  gr_bearing_law law;
+  double kxx, kyy, kxy, kyx; /* N/m */
+  double cxx, cyy, cxy, cyx; /* N s/m */
+  double kzz, czz;           /* axial, N/m and N s/m */
+  double ktilt, ctilt;       /* tilting, N m/rad and N m s/rad */
+  double ktorsion, ctorsion; /* torsional restraint (normally 0), N m/rad, N m s/rad */
+  gr_source_t src;
+} gr_bearing_t;
+
+/* A gear mesh. gear1 drives gear2 (power flows 1 -> 2); the driven gear spins opposite
+ * (external mesh) at z1/z2 of the driver's speed. */
+typedef struct {
+  char name[GR_NAME_MAX];
+  size_t gear1, gear2;
+  double position_angle;  /* psi, rad: direction from gear1's centre to gear2's centre in the x-y plane */
+  double stiffness;       /* mean mesh stiffness k0 along the tooth normal, N/m */
+  double damping;         /* mesh damping c_m, N s/m (0 = none in the linear model) */
+  double center_distance; /* m: r_p1 + r_p2 (no profile shift) */
+  gr_source_t src;
+} gr_mesh_t;
+
+/* Drive (motor) and load (brake) torques: applied on a shaft at a position.
+ * The load torque balances the drive torque through the gear ratio when not given. */
+typedef struct {
+  size_t shaft;
+  double position; /* m from the shaft start */
+  double torque;   /* N m, magnitude; the sign follows from the power flow */
+  bool given;
+  gr_source_t src;
+} gr_torque_t;
+
+typedef enum { GR_BEAM_EULER_BERNOULLI = 0, GR_BEAM_TIMOSHENKO = 1 } gr_beam_theory;
+
+typedef struct {
+  gr_beam_theory beam;
+  bool rotary_inertia;   /* include the rotary inertia of the shaft sections */
+  bool gyroscopic;       /* include gyroscopic terms of shafts, disks and gears */
+  double rayleigh_alpha; /* C = alpha M + beta K (+ element damping) */
+  double rayleigh_beta;
+  double gravity[3]; /* m/s^2, default (0, -9.81, 0) */
+} gr_model_options_t;
+
+typedef struct {
+  double speed;     /* driver shaft speed, rad/s */
+  double speed_min; /* operating range (rad/s); equal to speed when not given */
+  double speed_max;
+  gr_source_t src;
+} gr_operating_t;
+
+typedef struct {
+  char name[GR_NAME_MAX];
+  char title[256];
+  char source_file[GR_PATH_MAX];
+
+  gr_material_t *materials;
+  size_t n_materials;
+  gr_shaft_t *shafts;
+  size_t n_shafts;
+  gr_disk_t *disks;
+  size_t n_disks;
+  gr_gear_t *gears;
+  size_t n_gears;
+  gr_bearing_t *bearings;
+  size_t n_bearings;
+  gr_mesh_t *meshes;
+  size_t n_meshes;
+
+  size_t driver_shaft; /* the shaft whose speed is the operating speed */
+  gr_torque_t drive;
+  gr_torque_t load;
+  gr_operating_t operating;
+  gr_model_options_t options;
+
+  /* Reference values from the literature that the report prints beside the model's own
+   * (e.g. the paper's shaft stiffness k_s); NaN when absent. */
+  double reference_shaft_stiffness[8];
+} gr_system_t;
+
+/* Length of a shaft (sum of its segments), m. */
+double gr_shaft_length(const gr_shaft_t *shaft);
+
+/* Releases everything a loaded system owns (the struct itself is the caller's). NULL is fine. */
+void gr_system_free(gr_system_t *sys);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Installs every Debian package gearrotor needs to build, test and run.
+# Idempotent: packages already installed are skipped; safe to run as often as you like.
+# Usage: scripts/install-deps.sh          (as root on Debian 12)
+set -euo pipefail
+
+# Keep this list the single source of truth: CMake's error messages name these packages.
+packages=(
+  build-essential cmake pkg-config git
+  libyaml-dev          # study files
+  liblapacke-dev libopenblas-dev   # dense linear algebra (eigenproblems, solves)
+  libjansson-dev       # JSON output
+  libcmocka-dev        # unit tests
+  clang-format         # one code style, checked by the test command
+  time                 # GNU time -v for bench/run.sh
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+
+if [ "$(id -u)" -ne 0 ]; then
+  echo "install-deps: missing packages: ${missing[*]}" >&2
+  echo "install-deps: run as root (or: sudo $0)" >&2
+  exit 1
+fi
+
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq
+apt-get install -y -qq --no-install-recommends "${missing[@]}"

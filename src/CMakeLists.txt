@@ -1,0 +1,27 @@
+# One static library per module, linked only to the modules to its left in DESIGN.md's data flow;
+# `gearrotor` aggregates them and is what programs link.
+function(gr_module name)
+  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.c)
+  if(NOT sources)
+    message(FATAL_ERROR "module src/${name} has no sources")
+  endif()
+  add_library(gr_${name} STATIC ${sources})
+  target_include_directories(gr_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/${name})
+  target_link_libraries(gr_${name} PUBLIC ${ARG_DEPS})
+endfunction()
+
+gr_module(core DEPS ${GR_LIBM})
+gr_module(config DEPS gr_core PkgConfig::GR_YAML)
+gr_module(model DEPS gr_core PkgConfig::GR_LAPACKE PkgConfig::GR_BLAS)
+gr_module(modal DEPS gr_model PkgConfig::GR_LAPACKE PkgConfig::GR_BLAS)
+
+add_library(gearrotor INTERFACE)
+target_link_libraries(gearrotor INTERFACE gr_config gr_model gr_modal gr_core)
+
+file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.c)
+add_executable(gearrotor-cli ${cli_sources})
+set_target_properties(gearrotor-cli PROPERTIES OUTPUT_NAME gearrotor RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_link_libraries(gearrotor-cli PRIVATE gearrotor PkgConfig::GR_JANSSON)
+target_compile_definitions(gearrotor-cli PRIVATE GR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GR_VERSION="${PROJECT_VERSION}")
+install(TARGETS gearrotor-cli RUNTIME DESTINATION bin)

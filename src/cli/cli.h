@@ -1,0 +1,59 @@
+/* Shared pieces of the gearrotor command-line front end. */
+#ifndef GR_CLI_H
+#define GR_CLI_H
+
+#include "gearrotor/config.h"
+#include "gearrotor/core.h"
+#include "gearrotor/model.h"
+#include "gearrotor/system.h"
+
+#include <stdbool.h>
+#include <stdio.h>
+
+/* Exit status for wrong command-line usage (same class as bad input). */
+#define GR_EXIT_USAGE 2
+
+typedef struct {
+  const char *name;
+  const char *summary;
+  const char *usage; /* full help text */
+  int (*run)(int argc, char **argv);
+} gr_cli_command_t;
+
+int gr_cli_check(int argc, char **argv);
+int gr_cli_modes(int argc, char **argv);
+int gr_cli_campbell(int argc, char **argv);
+int gr_cli_static(int argc, char **argv);
+int gr_cli_run(int argc, char **argv);
+
+extern const char gr_cli_check_help[];
+extern const char gr_cli_modes_help[];
+extern const char gr_cli_campbell_help[];
+extern const char gr_cli_static_help[];
+extern const char gr_cli_run_help[];
+
+/* Path of the study shipped as the default job. */
+const char *gr_cli_default_study(void);
+
+/* Prints an error report (every line prefixed by "gearrotor: " unless it already names a file). */
+void gr_cli_report(const gr_error_t *err);
+
+/* Loads a study and builds its model; prints errors; returns the exit status (0 on success). */
+int gr_cli_load(const char *path, gr_system_t *sys, gr_model_t *model, bool build_model);
+
+/* Parses a speed option: a bare number is rpm; a unit is allowed ("314 rad/s", "50 Hz" is not).
+ * Returns false and prints an error naming the option when invalid. */
+bool gr_cli_parse_speed(const char *option, const char *text, double *rad_s);
+
+/* Parses a positive integer option. */
+bool gr_cli_parse_count(const char *option, const char *text, long min, long max, long *value);
+
+/* Prints "gearrotor CMD: error: ..." and a hint to --help; returns GR_EXIT_USAGE. */
+int gr_cli_usage_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+/* True when the argument asks for help. */
+bool gr_cli_is_help(const char *arg);
+
+#define GR_RPM_PER_RAD_S (60.0 / (2.0 * GR_PI))
+
+#endif

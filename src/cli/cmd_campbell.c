@@ -1,0 +1,213 @@
+#include "cli.h"
+#include "gearrotor/modal.h"
+
+#include <jansson.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+const char gr_cli_campbell_help[] =
+    "Usage: gearrotor campbell FILE --from RPM --to RPM [--step RPM] [--count N] [--csv OUT.csv] [--json]\n"
+    "\n"
+    "Campbell diagram: the modes at every speed of the range, each mode followed from speed to speed\n"
+    "by its shape (modal assurance criterion), so curves that cross keep their identity. Critical\n"
+    "speeds are where a tracked mode meets an excitation line: 1X of every shaft (its own speed) and\n"
+    "the mesh order of every mesh (teeth x shaft speed).\n"
+    "\n"
+    "Options:\n"
+    "  --from RPM, --to RPM   driver speed range (bare numbers are rpm; '300 rad/s' also works)\n"
+    "  --step RPM             speed step (default: 100 speeds over the range)\n"
+    "  --count N              number of lowest flexible modes to track (default 10)\n"
+    "  --csv OUT.csv          write speed and every track's frequency, damping and whirl\n"
+    "  --json                 print the diagram and critical speeds as JSON\n"
+    "\n"
+    "Example: gearrotor campbell examples/seed-baseline.yaml --from 0 --to 8000 --step 80\n";
+
+typedef struct {
+  const char *file, *csv;
+  double from, to, step;
+  bool have_from, have_to, have_step, json;
+  long count;
+} campbell_args_t;
+
+static int parse_args(int argc, char **argv, campbell_args_t *a) {
+  *a = (campbell_args_t){.count = 10};
+  for (int i = 1; i < argc; ++i) {
+    const char *arg = argv[i];
+    if (gr_cli_is_help(arg)) {
+      fputs(gr_cli_campbell_help, stdout);
+      return -1;
+    } else if (strcmp(arg, "--json") == 0) {
+      a->json = true;
+    } else if (!strcmp(arg, "--from") || !strcmp(arg, "--to") || !strcmp(arg, "--step") ||
+               !strcmp(arg, "--count") || !strcmp(arg, "--csv")) {
+      if (i + 1 >= argc)
+        return gr_cli_usage_error("campbell", "%s needs a value", arg);
+      const char *val = argv[++i];
+      bool ok = true;
+      if (!strcmp(arg, "--from"))
+        ok = a->have_from = gr_cli_parse_speed(arg, val, &a->from);
+      else if (!strcmp(arg, "--to"))
+        ok = a->have_to = gr_cli_parse_speed(arg, val, &a->to);
+      else if (!strcmp(arg, "--step"))
+        ok = a->have_step = gr_cli_parse_speed(arg, val, &a->step);
+      else if (!strcmp(arg, "--count"))
+        ok = gr_cli_parse_count(arg, val, 1, 1000, &a->count);
+      else
+        a->csv = val;
+      if (!ok)
+        return GR_EXIT_USAGE;
+    } else if (arg[0] == '-' && arg[1] != '\0') {
+      return gr_cli_usage_error("campbell", "unknown option '%s'", arg);
+    } else if (!a->file) {
+      a->file = arg;
+    } else {
+      return gr_cli_usage_error("campbell", "more than one study file ('%s' and '%s')", a->file, arg);
+    }
+  }
+  if (!a->file)
+    return gr_cli_usage_error("campbell", "expected a study file");
+  if (!a->have_from || !a->have_to)
+    return gr_cli_usage_error("campbell", "--from and --to are required");
+  if (!(a->to > a->from))
+    return gr_cli_usage_error("campbell", "--to (%.6g rpm) must be greater than --from (%.6g rpm)",
+                              a->to * GR_RPM_PER_RAD_S, a->from * GR_RPM_PER_RAD_S);
+  if (a->have_step && !(a->step > 0))
+    return gr_cli_usage_error("campbell", "--step must be positive");
+  if (a->have_step && (a->to - a->from) / a->step > 100000)
+    return gr_cli_usage_error("campbell", "--step gives more than 100000 speeds");
+  return 0;
+}
+
+static const char *excitation_name(const gr_system_t *sys, const gr_critical_t *c, char *buf, size_t len) {
+  if (c->kind == GR_EXCITATION_SHAFT)
+    snprintf(buf, len, "1X %s", sys->shafts[c->source].name);
+  else
+    snprintf(buf, len, "mesh %s (%gX)", sys->meshes[c->source].name, c->order);
+  return buf;
+}
+
+static int write_csv(const char *path, const gr_campbell_t *c) {
+  char tmp[GR_PATH_MAX + 8];
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  FILE *f = fopen(tmp, "w");
+  if (!f) {
+    perror(path);
+    return 4;
+  }
+  fprintf(f, "speed_rpm");
+  for (size_t t = 0; t < c->n_tracks; ++t)
+    fprintf(f, ",mode%zu_f_hz,mode%zu_zeta,mode%zu_whirl", t + 1, t + 1, t + 1);
+  fputc('\n', f);
+  for (size_t s = 0; s < c->n_speeds; ++s) {
+    fprintf(f, "%.6f", c->speeds[s] * GR_RPM_PER_RAD_S);
+    for (size_t t = 0; t < c->n_tracks; ++t) {
+      const size_t k = t * c->n_speeds + s;
+      fprintf(f, ",%.9g,%.9g,%s", c->f_hz[k], c->zeta[k], gr_whirl_name(c->whirl[k]));
+    }
+    fputc('\n', f);
+  }
+  if (fclose(f) != 0 || rename(tmp, path) != 0) {
+    perror(path);
+    remove(tmp);
+    return 4;
+  }
+  return 0;
+}
+
+int gr_cli_campbell(int argc, char **argv) {
+  campbell_args_t a;
+  int rc = parse_args(argc, argv, &a);
+  if (rc != 0)
+    return rc < 0 ? 0 : rc;
+  const double step = a.have_step ? a.step : (a.to - a.from) / 99.0;
+  const size_t n = (size_t)floor((a.to - a.from) / step + 1e-9) + 1;
+  double *speeds = malloc(n * sizeof *speeds);
+  if (!speeds)
+    return 4;
+  for (size_t i = 0; i < n; ++i)
+    speeds[i] = a.from + step * (double)i;
+
+  gr_system_t sys;
+  gr_model_t model;
+  rc = gr_cli_load(a.file, &sys, &model, true);
+  if (rc != 0) {
+    free(speeds);
+    return rc;
+  }
+  gr_campbell_t c = {0};
+  gr_error_t err;
+  gr_error_init(&err);
+  gr_status st = gr_campbell(&model, speeds, n, (size_t)a.count, &c, &err);
+  if (st != GR_OK) {
+    gr_cli_report(&err);
+    rc = gr_status_exit_code(st);
+    goto done;
+  }
+  if (a.csv && (rc = write_csv(a.csv, &c)) != 0)
+    goto done;
+  char name[128];
+  if (a.json) {
+    json_t *root = json_object();
+    json_object_set_new(root, "study", json_string(sys.name));
+    json_t *sp = json_array();
+    for (size_t s = 0; s < c.n_speeds; ++s)
+      json_array_append_new(sp, json_real(c.speeds[s] * GR_RPM_PER_RAD_S));
+    json_object_set_new(root, "speeds_rpm", sp);
+    json_t *tracks = json_array();
+    for (size_t t = 0; t < c.n_tracks; ++t) {
+      json_t *tr = json_object(), *f = json_array(), *z = json_array(), *w = json_array();
+      for (size_t s = 0; s < c.n_speeds; ++s) {
+        const size_t k = t * c.n_speeds + s;
+        json_array_append_new(f, json_real(c.f_hz[k]));
+        json_array_append_new(z, json_real(c.zeta[k]));
+        json_array_append_new(w, json_string(gr_whirl_name(c.whirl[k])));
+      }
+      json_object_set_new(tr, "mode", json_integer((json_int_t)t + 1));
+      json_object_set_new(tr, "f_hz", f);
+      json_object_set_new(tr, "zeta", z);
+      json_object_set_new(tr, "whirl", w);
+      json_array_append_new(tracks, tr);
+    }
+    json_object_set_new(root, "tracks", tracks);
+    json_t *crit = json_array();
+    for (size_t i = 0; i < c.n_critical; ++i) {
+      const gr_critical_t *cs = &c.critical[i];
+      json_t *o = json_object();
+      json_object_set_new(o, "speed_rpm", json_real(cs->speed * GR_RPM_PER_RAD_S));
+      json_object_set_new(o, "f_hz", json_real(cs->f_hz));
+      json_object_set_new(o, "mode", json_integer((json_int_t)cs->track + 1));
+      json_object_set_new(o, "excitation", json_string(excitation_name(&sys, cs, name, sizeof name)));
+      json_object_set_new(o, "order", json_real(cs->order));
+      json_array_append_new(crit, o);
+    }
+    json_object_set_new(root, "critical_speeds", crit);
+    json_dumpf(root, stdout, JSON_INDENT(2) | JSON_REAL_PRECISION(10));
+    fputc('\n', stdout);
+    json_decref(root);
+  } else {
+    printf("Campbell diagram of '%s': %zu speeds from %.1f to %.1f rpm, %zu tracked modes\n", sys.name,
+           c.n_speeds, a.from * GR_RPM_PER_RAD_S, c.speeds[c.n_speeds - 1] * GR_RPM_PER_RAD_S, c.n_tracks);
+    printf("%5s %14s %14s  %-9s %-9s\n", "mode", "f at start Hz", "f at end Hz", "whirl", "kind");
+    for (size_t t = 0; t < c.n_tracks; ++t) {
+      const size_t k0 = t * c.n_speeds, k1 = k0 + c.n_speeds - 1;
+      printf("%5zu %14.3f %14.3f  %-9s %-9s\n", t + 1, c.f_hz[k0], c.f_hz[k1], gr_whirl_name(c.whirl[k1]),
+             gr_mode_kind_name(c.kind[k1]));
+    }
+    printf("\nCritical speeds (%zu):\n%12s %10s %5s  %s\n", c.n_critical, "speed (rpm)", "f (Hz)", "mode",
+           "excitation");
+    for (size_t i = 0; i < c.n_critical; ++i)
+      printf("%12.1f %10.3f %5zu  %s\n", c.critical[i].speed * GR_RPM_PER_RAD_S, c.critical[i].f_hz,
+             c.critical[i].track + 1, excitation_name(&sys, &c.critical[i], name, sizeof name));
+    if (sys.operating.speed_max > sys.operating.speed_min) {
+      printf("\nOperating range %.0f-%.0f rpm.\n", sys.operating.speed_min * GR_RPM_PER_RAD_S,
+             sys.operating.speed_max * GR_RPM_PER_RAD_S);
+    }
+  }
+done:
+  gr_campbell_free(&c);
+  gr_model_free(&model);
+  gr_system_free(&sys);
+  free(speeds);
+  return rc;
+}

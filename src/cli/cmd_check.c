@@ -1,0 +1,38 @@
+#include "cli.h"
+
+#include <string.h>
+
+const char gr_cli_check_help[] =
+    "Usage: gearrotor check FILE...\n"
+    "\n"
+    "Validates study files without running anything: YAML syntax, unknown or missing keys, types,\n"
+    "units, physical ranges, references between components, and that a model can be assembled.\n"
+    "Every problem is reported as FILE:LINE:COLUMN: error: KEY: VALUE: what is allowed.\n"
+    "\n"
+    "Exit status: 0 every file is valid, 2 at least one is not.\n";
+
+int gr_cli_check(int argc, char **argv) {
+  if (argc < 2)
+    return gr_cli_usage_error("check", "expected a study file");
+  int status = 0;
+  for (int i = 1; i < argc; ++i) {
+    if (gr_cli_is_help(argv[i])) {
+      fputs(gr_cli_check_help, stdout);
+      return 0;
+    }
+  }
+  for (int i = 1; i < argc; ++i) {
+    gr_system_t sys;
+    gr_model_t model;
+    int rc = gr_cli_load(argv[i], &sys, &model, true);
+    if (rc == 0) {
+      printf("%s: ok (%zu shafts, %zu gears, %zu bearings, %zu meshes; model %zu nodes, %zu DOF)\n", argv[i],
+             sys.n_shafts, sys.n_gears, sys.n_bearings, sys.n_meshes, model.n_nodes, model.n_dof);
+      gr_model_free(&model);
+      gr_system_free(&sys);
+    } else if (status == 0 || rc < status) {
+      status = rc;
+    }
+  }
+  return status;
+}

@@ -1,0 +1,162 @@
+#include "cli.h"
+#include "gearrotor/modal.h"
+
+#include <jansson.h>
+#include <math.h>
+#include <string.h>
+
+const char gr_cli_modes_help[] =
+    "Usage: gearrotor modes FILE [--speed RPM] [--count N] [--json]\n"
+    "\n"
+    "Complex modes of the linear model M x'' + (C + Omega G) x' + K x = 0 at one driver speed:\n"
+    "natural frequency (Hz, rad/s), damped frequency, damping ratio, logarithmic decrement,\n"
+    "whirl direction relative to each shaft's own spin (forward / backward / mixed) and mode kind\n"
+    "from the kinetic-energy shares (lateral / torsional / axial / coupled). Rigid-body modes (the\n"
+    "free rotation of the drivetrain, an axially unrestrained shaft) are listed first, as such.\n"
+    "\n"
+    "Options:\n"
+    "  --speed RPM   driver speed (default: the study's operating speed); units allowed: '314 rad/s'\n"
+    "  --count N     number of flexible modes to list (default 12; rigid-body modes come on top)\n"
+    "  --json        print JSON: {\"speed_rpm\", \"modes\": [{\"index\", \"f_hz\", \"wn_rad_s\",\n"
+    "                \"wd_rad_s\", \"zeta\", \"log_dec\", \"whirl\", \"kind\", \"rigid\", ...}]}\n"
+    "\n"
+    "Example: gearrotor modes examples/seed-baseline.yaml --speed 3000 --count 8\n";
+
+typedef struct {
+  const char *file;
+  double speed;
+  bool speed_given;
+  long count;
+  bool json;
+} modes_args_t;
+
+static int parse_args(int argc, char **argv, modes_args_t *a) {
+  *a = (modes_args_t){.count = 12};
+  for (int i = 1; i < argc; ++i) {
+    const char *arg = argv[i];
+    if (gr_cli_is_help(arg)) {
+      fputs(gr_cli_modes_help, stdout);
+      return -1;
+    } else if (strcmp(arg, "--json") == 0) {
+      a->json = true;
+    } else if (strcmp(arg, "--speed") == 0 || strcmp(arg, "--count") == 0) {
+      if (i + 1 >= argc)
+        return gr_cli_usage_error("modes", "%s needs a value", arg);
+      const char *val = argv[++i];
+      if (strcmp(arg, "--speed") == 0) {
+        if (!gr_cli_parse_speed("--speed", val, &a->speed))
+          return GR_EXIT_USAGE;
+        a->speed_given = true;
+      } else if (!gr_cli_parse_count("--count", val, 1, 100000, &a->count)) {
+        return GR_EXIT_USAGE;
+      }
+    } else if (arg[0] == '-' && arg[1] != '\0') {
+      return gr_cli_usage_error("modes", "unknown option '%s'", arg);
+    } else if (!a->file) {
+      a->file = arg;
+    } else {
+      return gr_cli_usage_error("modes", "more than one study file ('%s' and '%s')", a->file, arg);
+    }
+  }
+  if (!a->file)
+    return gr_cli_usage_error("modes", "expected a study file");
+  return 0;
+}
+
+static json_t *mode_json(const gr_mode_t *m) {
+  json_t *o = json_object();
+  json_object_set_new(o, "index", json_integer((json_int_t)m->index));
+  json_object_set_new(o, "f_hz", json_real(m->f_hz));
+  json_object_set_new(o, "wn_rad_s", json_real(m->wn_rad_s));
+  json_object_set_new(o, "wd_rad_s", json_real(m->wd_rad_s));
+  json_object_set_new(o, "zeta", json_real(m->zeta));
+  json_object_set_new(o, "log_dec", isfinite(m->log_dec) ? json_real(m->log_dec) : json_null());
+  json_object_set_new(o, "whirl", json_string(gr_whirl_name(m->whirl)));
+  json_object_set_new(o, "kind", json_string(gr_mode_kind_name(m->kind)));
+  json_object_set_new(o, "rigid", json_boolean(m->rigid));
+  json_t *sh = json_object();
+  json_object_set_new(sh, "lateral", json_real(m->share_lateral));
+  json_object_set_new(sh, "torsional", json_real(m->share_torsional));
+  json_object_set_new(sh, "axial", json_real(m->share_axial));
+  json_object_set_new(o, "energy_share", sh);
+  return o;
+}
+
+/* Prints the modes table; shared with `run`. */
+void gr_cli_print_modes(FILE *out, const gr_system_t *sys, const gr_model_t *model, const gr_modes_t *modes,
+                        long count);
+
+void gr_cli_print_modes(FILE *out, const gr_system_t *sys, const gr_model_t *model, const gr_modes_t *modes,
+                        long count) {
+  size_t n_rigid = 0;
+  for (size_t i = 0; i < modes->n_modes; ++i)
+    n_rigid += modes->modes[i].rigid;
+  fprintf(out, "Modes of '%s' at %.1f rpm (%zu nodes, %zu DOF, %zu rigid-body mode%s)\n", sys->name,
+          modes->speed * GR_RPM_PER_RAD_S, model->n_nodes, model->n_dof, n_rigid, n_rigid == 1 ? "" : "s");
+  fprintf(out, "%4s %11s %12s %12s %9s %9s  %-8s %-9s %s\n", "#", "f (Hz)", "wn (rad/s)", "wd (rad/s)",
+          "zeta", "log dec", "whirl", "kind", "energy lat/tor/ax");
+  long shown = 0;
+  for (size_t i = 0; i < modes->n_modes; ++i) {
+    const gr_mode_t *m = &modes->modes[i];
+    if (!m->rigid && shown >= count)
+      break;
+    if (m->rigid) {
+      fprintf(out, "%4zu %11s %12s %12s %9s %9s  %-8s %-9s %4.2f/%4.2f/%4.2f\n", m->index, "0 (rigid)", "-",
+              "-", "-", "-", "-", "rigid", m->share_lateral, m->share_torsional, m->share_axial);
+      continue;
+    }
+    char logdec[32];
+    if (isfinite(m->log_dec))
+      snprintf(logdec, sizeof logdec, "%9.4f", m->log_dec);
+    else
+      snprintf(logdec, sizeof logdec, "%9s", "overdamp");
+    fprintf(out, "%4zu %11.3f %12.2f %12.2f %9.5f %s  %-8s %-9s %4.2f/%4.2f/%4.2f\n", m->index, m->f_hz,
+            m->wn_rad_s, m->wd_rad_s, m->zeta, logdec, gr_whirl_name(m->whirl), gr_mode_kind_name(m->kind),
+            m->share_lateral, m->share_torsional, m->share_axial);
+    ++shown;
+  }
+}
+
+int gr_cli_modes(int argc, char **argv) {
+  modes_args_t a;
+  int rc = parse_args(argc, argv, &a);
+  if (rc != 0)
+    return rc < 0 ? 0 : rc;
+  gr_system_t sys;
+  gr_model_t model;
+  rc = gr_cli_load(a.file, &sys, &model, true);
+  if (rc != 0)
+    return rc;
+  const double speed = a.speed_given ? a.speed : sys.operating.speed;
+  gr_modes_t modes = {0};
+  gr_error_t err;
+  gr_error_init(&err);
+  gr_status st = gr_modal_solve(&model, speed, &modes, &err);
+  if (st != GR_OK) {
+    gr_cli_report(&err);
+    rc = gr_status_exit_code(st);
+  } else if (a.json) {
+    json_t *root = json_object();
+    json_object_set_new(root, "study", json_string(sys.name));
+    json_object_set_new(root, "speed_rpm", json_real(speed * GR_RPM_PER_RAD_S));
+    json_object_set_new(root, "n_dof", json_integer((json_int_t)model.n_dof));
+    json_t *list = json_array();
+    long shown = 0;
+    for (size_t i = 0; i < modes.n_modes; ++i) {
+      if (!modes.modes[i].rigid && shown >= a.count)
+        break;
+      shown += !modes.modes[i].rigid;
+      json_array_append_new(list, mode_json(&modes.modes[i]));
+    }
+    json_object_set_new(root, "modes", list);
+    json_dumpf(root, stdout, JSON_INDENT(2) | JSON_REAL_PRECISION(10));
+    fputc('\n', stdout);
+    json_decref(root);
+  } else {
+    gr_cli_print_modes(stdout, &sys, &model, &modes, a.count);
+  }
+  gr_modes_free(&modes);
+  gr_model_free(&model);
+  gr_system_free(&sys);
+  return rc;
+}

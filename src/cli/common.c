@@ -1,0 +1,85 @@
+#include "cli.h"
+
+#include <errno.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+#ifndef GR_SOURCE_DIR
+#define GR_SOURCE_DIR "."
+#endif
+
+const char *gr_cli_default_study(void) {
+  const char *env = getenv("GEARROTOR_DEFAULT_STUDY");
+  return (env && *env) ? env : GR_SOURCE_DIR "/examples/seed-baseline.yaml";
+}
+
+void gr_cli_report(const gr_error_t *err) {
+  if (!err || err->status == GR_OK)
+    return;
+  fprintf(stderr, "%s\n", err->text[0] ? err->text : gr_status_name(err->status));
+}
+
+int gr_cli_load(const char *path, gr_system_t *sys, gr_model_t *model, bool build_model) {
+  gr_error_t err;
+  gr_error_init(&err);
+  memset(sys, 0, sizeof *sys);
+  if (model)
+    memset(model, 0, sizeof *model);
+  gr_status st = gr_config_load(path, sys, &err);
+  if (st == GR_OK && build_model && model)
+    st = gr_model_build(sys, model, &err);
+  if (st != GR_OK) {
+    gr_cli_report(&err);
+    gr_system_free(sys);
+    return gr_status_exit_code(st);
+  }
+  return 0;
+}
+
+int gr_cli_usage_error(const char *cmd, const char *fmt, ...) {
+  fprintf(stderr, "gearrotor %s: error: ", cmd);
+  va_list ap;
+  va_start(ap, fmt);
+  vfprintf(stderr, fmt, ap);
+  va_end(ap);
+  fprintf(stderr, "\n(see 'gearrotor %s --help')\n", cmd);
+  return GR_EXIT_USAGE;
+}
+
+bool gr_cli_is_help(const char *arg) {
+  return strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0;
+}
+
+bool gr_cli_parse_speed(const char *option, const char *text, double *rad_s) {
+  char *end = NULL;
+  errno = 0;
+  double v = strtod(text, &end);
+  if (end != text && errno == 0 && *end == '\0') {
+    *rad_s = v / GR_RPM_PER_RAD_S; /* bare numbers on the command line are rpm */
+  } else {
+    char why[256];
+    if (gr_units_parse(text, GR_Q_ANGULAR_SPEED, rad_s, why, sizeof why) != GR_OK) {
+      fprintf(stderr, "gearrotor: error: %s: '%s': %s\n", option, text, why);
+      return false;
+    }
+  }
+  if (!(*rad_s >= 0) || *rad_s > 1e6) {
+    fprintf(stderr, "gearrotor: error: %s: '%s': a speed must be a finite number >= 0 (rpm)\n", option, text);
+    return false;
+  }
+  return true;
+}
+
+bool gr_cli_parse_count(const char *option, const char *text, long min, long max, long *value) {
+  char *end = NULL;
+  errno = 0;
+  long v = strtol(text, &end, 10);
+  if (end == text || *end != '\0' || errno != 0 || v < min || v > max) {
+    fprintf(stderr, "gearrotor: error: %s: '%s': expected a whole number from %ld to %ld\n", option, text,
+            min, max);
+    return false;
+  }
+  *value = v;
+  return true;
+}

@@ -1,0 +1,74 @@
+/* gearrotor: nonlinear dynamics of helical-gear flexible-rotor-bearing systems. */
+#include "cli.h"
+
+#include <cblas.h>
+#include <string.h>
+
+#ifndef GR_VERSION
+#define GR_VERSION "dev"
+#endif
+
+static const gr_cli_command_t commands[] = {
+    {"run", "run a study (default: the paper's system) and print its results", gr_cli_run_help, gr_cli_run},
+    {"check", "validate a study file without running it", gr_cli_check_help, gr_cli_check},
+    {"modes", "natural frequencies, damping, whirl and mode kind at one speed", gr_cli_modes_help,
+     gr_cli_modes},
+    {"campbell", "Campbell diagram and critical speeds over a speed range", gr_cli_campbell_help,
+     gr_cli_campbell},
+    {"static", "static deflection under gravity and drive torque; shaft stiffness", gr_cli_static_help,
+     gr_cli_static},
+};
+static const size_t n_commands = sizeof commands / sizeof commands[0];
+
+static void print_help(FILE *out) {
+  fprintf(out,
+          "gearrotor %s - nonlinear dynamics of helical-gear flexible-rotor-bearing systems\n"
+          "\n"
+          "Usage: gearrotor COMMAND [ARGS]   (gearrotor alone runs the default study)\n"
+          "\n"
+          "Commands:\n",
+          GR_VERSION);
+  for (size_t i = 0; i < n_commands; ++i)
+    fprintf(out, "  %-10s %s\n", commands[i].name, commands[i].summary);
+  fprintf(out, "\n"
+               "A study is a YAML file describing shafts, gears, bearings, meshes and the operating\n"
+               "point; values take units (300 mm, 20 um, 3000 rpm, 20 deg, 1e8 N/m), bare numbers are SI.\n"
+               "Start from examples/getting-started.yaml; the format is in docs/study-format.md.\n"
+               "\n"
+               "Exit status: 0 success, 1 a criterion failed, 2 bad input or usage, 3 numerical failure,\n"
+               "4 I/O error.\n"
+               "\n"
+               "'gearrotor COMMAND --help' explains a command.\n");
+}
+
+int main(int argc, char **argv) {
+  /* gearrotor parallelises over operating points (Campbell speeds, sweep chunks); BLAS threads
+   * inside each small dense solve would only compete with those workers for the cores. */
+  openblas_set_num_threads(1);
+  if (argc < 2)
+    return gr_cli_run(1, argv);
+  const char *cmd = argv[1];
+  if (gr_cli_is_help(cmd) || strcmp(cmd, "help") == 0) {
+    if (argc > 2 && strcmp(cmd, "help") == 0) {
+      for (size_t i = 0; i < n_commands; ++i)
+        if (strcmp(commands[i].name, argv[2]) == 0) {
+          fputs(commands[i].usage, stdout);
+          return 0;
+        }
+      fprintf(stderr, "gearrotor: error: no command '%s'\n", argv[2]);
+      return GR_EXIT_USAGE;
+    }
+    print_help(stdout);
+    return 0;
+  }
+  if (strcmp(cmd, "--version") == 0) {
+    printf("gearrotor %s\n", GR_VERSION);
+    return 0;
+  }
+  for (size_t i = 0; i < n_commands; ++i)
+    if (strcmp(commands[i].name, cmd) == 0)
+      return commands[i].run(argc - 1, argv + 1);
+  fprintf(stderr, "gearrotor: error: unknown command '%s'\n\n", cmd);
+  print_help(stderr);
+  return GR_EXIT_USAGE;
+}

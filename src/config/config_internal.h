@@ -1,0 +1,37 @@
+/* Private to the config module: the YAML node tree and helpers shared by its files. */
+#ifndef GEARROTOR_CONFIG_INTERNAL_H
+#define GEARROTOR_CONFIG_INTERNAL_H
+
+#include "gearrotor/config.h"
+
+#include <stdbool.h>
+#include <stddef.h>
+
+/* "a length", "an angular speed": the quantity with its article, for dimension errors. */
+const char *gr__quantity_article(gr_quantity q);
+
+typedef enum { GR__Y_SCALAR, GR__Y_MAP, GR__Y_SEQ } gr__ykind;
+
+/* One YAML node with the 1-based position of its first character. Mappings keep their pairs in
+ * file order as kids[2i] (key) and kids[2i+1] (value), so duplicate keys survive parsing and
+ * the schema walker, which knows the key path, can report them. */
+typedef struct gr__ynode {
+  gr__ykind kind;
+  int line, column;
+  char *text; /* scalar text (NUL-terminated); NULL for collections */
+  bool plain; /* scalar written without quotes (so "~" and "" can mean null) */
+  struct gr__ynode **kids;
+  size_t n_kids, cap_kids;
+} gr__ynode;
+
+/* Parses text into a tree. On a YAML syntax error returns GR_E_INPUT with one message
+ * "NAME:LINE:COL: error: ..." in err and *root = NULL. An empty document gives *root = NULL
+ * and GR_OK. */
+gr_status gr__yaml_parse(const char *text, size_t len, const char *name, gr__ynode **root, gr_error_t *err);
+
+void gr__ynode_free(gr__ynode *node);
+
+/* A plain "", "~" or "null": YAML's null, i.e. a key given without a value. */
+bool gr__ynode_is_null(const gr__ynode *node);
+
+#endif

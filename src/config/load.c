@@ -1,0 +1,1108 @@
+/* Study files: YAML -> gr_system_t, with every problem reported as FILE:LINE:COL.
+ *
+ * The walk is one pass over the sections in dependency order (materials before shafts, shafts
+ * before what sits on them, gears before meshes, operating before a drive given as power), so a
+ * reference can always be resolved against what is already read. A section that fails still
+ * leaves its entries in place (with defaults), so later sections report their own errors rather
+ * than a cascade of "unknown name"; checks that would only repeat an earlier error (positions on
+ * a shaft whose length is bad, meshes of gears whose geometry is bad) are skipped. */
+#include "schema.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define PI             3.14159265358979323846
+#define DEG            (PI / 180.0)
+#define N_OF(a)        (sizeof(a) / sizeof((a)[0]))
+#define MAX_FILE_BYTES (16u << 20)
+
+/* Reference resolution reads the name at the start of each entity. */
+_Static_assert(offsetof(gr_material_t, name) == 0, "name first");
+_Static_assert(offsetof(gr_shaft_t, name) == 0, "name first");
+_Static_assert(offsetof(gr_gear_t, name) == 0, "name first");
+_Static_assert(offsetof(gr_disk_t, name) == 0, "name first");
+_Static_assert(offsetof(gr_bearing_t, name) == 0, "name first");
+_Static_assert(offsetof(gr_mesh_t, name) == 0, "name first");
+
+typedef struct {
+  gr__ctx c;
+  gr_system_t *sys;
+  bool *shaft_ok; /* segments all valid: positions along it can be checked */
+  bool *gear_ok;  /* teeth, module, angles, hand and shaft valid: meshes can be checked */
+  bool *mesh_ok;  /* both gears resolved */
+  bool speed_ok;
+} loader_t;
+
+/* ---- schema tables: one per mapping ---------------------------------------------------------- */
+
+#define NUM(k, quant, fl, l, h, r)                                                                           \
+  { .key = k, .kind = GR__K_NUM, .q = quant, .flags = fl, .lo = l, .hi = h, .rule = r }
+#define POSITIVE(k, quant, fl) NUM(k, quant, (fl) | GR__LO_GT, 0.0, 0.0, "must be > 0")
+#define NONNEG(k, quant, fl)   NUM(k, quant, (fl) | GR__LO_GE, 0.0, 0.0, "must be >= 0")
+#define ANYNUM(k, quant, fl)   NUM(k, quant, fl, 0.0, 0.0, NULL)
+#define NAME(k, fl)                                                                                          \
+  { .key = k, .kind = GR__K_NAME, .flags = fl }
+#define KIND(k, kd, fl)                                                                                      \
+  { .key = k, .kind = kd, .flags = fl }
+#define ENUM(k, opts)                                                                                        \
+  { .key = k, .kind = GR__K_ENUM, .options = opts }
+
+static const char *const hand_names[] = {"right", "left", NULL}; /* = gr_hand order */
+static const char *const law_names[] = {"linear", NULL};         /* = gr_bearing_law order */
+static const char *const beam_names[] = {"euler-bernoulli", "timoshenko", NULL};
+
+static const gr__keydef top_keys[] = {
+    KIND("study", GR__K_MAP, 0),         KIND("materials", GR__K_LIST, GR__REQ),
+    KIND("shafts", GR__K_LIST, GR__REQ), KIND("disks", GR__K_LIST, 0),
+    KIND("gears", GR__K_LIST, 0),        KIND("bearings", GR__K_LIST, 0),
+    KIND("meshes", GR__K_LIST, 0),       KIND("drive", GR__K_MAP, 0),
+    KIND("load", GR__K_MAP, 0),          KIND("operating", GR__K_MAP, GR__REQ),
+    KIND("model", GR__K_MAP, 0),         KIND("reference", GR__K_MAP, 0),
+};
+
+static const gr__keydef study_keys[] = {NAME("name", 0), KIND("title", GR__K_TEXT, 0)};
+
+static const gr__keydef material_keys[] = {
+    NAME("name", GR__REQ),
+    POSITIVE("youngs_modulus", GR_Q_PRESSURE, GR__REQ),
+    POSITIVE("shear_modulus", GR_Q_PRESSURE, 0),
+    NUM("poisson_ratio", GR_Q_DIMENSIONLESS, GR__LO_GT | GR__HI_LT, -1.0, 0.5, "must be > -1 and < 0.5"),
+    POSITIVE("density", GR_Q_DENSITY, GR__REQ),
+};
+
+static const gr__keydef shaft_keys[] = {
+    NAME("name", GR__REQ),
+    POSITIVE("element_length", GR_Q_LENGTH, 0),
+    KIND("segments", GR__K_LIST, GR__REQ),
+};
+
+static const gr__keydef segment_keys[] = {
+    POSITIVE("length", GR_Q_LENGTH, GR__REQ),
+    POSITIVE("outer_diameter", GR_Q_LENGTH, GR__REQ),
+    NONNEG("inner_diameter", GR_Q_LENGTH, 0),
+    NAME("material", GR__REQ),
+    {.key = "elements",
+     .kind = GR__K_INT,
+     .flags = GR__LO_GE | GR__HI_LE,
+     .lo = 1,
+     .hi = 100000,
+     .rule = "must be >= 1 and <= 100000"},
+};
+
+static const gr__keydef disk_keys[] = {
+    NAME("name", 0),
+    NAME("shaft", GR__REQ),
+    NONNEG("position", GR_Q_LENGTH, GR__REQ),
+    POSITIVE("mass", GR_Q_MASS, 0),
+    NONNEG("polar_inertia", GR_Q_INERTIA, 0),
+    NONNEG("diametral_inertia", GR_Q_INERTIA, 0),
+    POSITIVE("outer_diameter", GR_Q_LENGTH, 0),
+    NONNEG("inner_diameter", GR_Q_LENGTH, 0),
+    POSITIVE("width", GR_Q_LENGTH, 0),
+    NAME("material", 0),
+};
+
+static const gr__keydef gear_keys[] = {
+    NAME("name", GR__REQ),
+    NAME("shaft", GR__REQ),
+    NONNEG("position", GR_Q_LENGTH, GR__REQ),
+    {.key = "teeth",
+     .kind = GR__K_INT,
+     .flags = GR__REQ | GR__LO_GE | GR__HI_LE,
+     .lo = 5,
+     .hi = 10000,
+     .rule = "must be >= 5 and <= 10000"},
+    POSITIVE("normal_module", GR_Q_LENGTH, GR__REQ),
+    NUM("helix_angle", GR_Q_ANGLE, GR__LO_GE | GR__HI_LT, 0.0, 90.0 * DEG, "must be >= 0 deg and < 90 deg"),
+    ENUM("hand", hand_names),
+    NUM("pressure_angle", GR_Q_ANGLE, GR__LO_GT | GR__HI_LT, 0.0, 45.0 * DEG, "must be > 0 deg and < 45 deg"),
+    POSITIVE("face_width", GR_Q_LENGTH, GR__REQ),
+    POSITIVE("base_radius", GR_Q_LENGTH, 0),
+    NONNEG("addendum", GR_Q_DIMENSIONLESS, 0),
+    NONNEG("dedendum", GR_Q_DIMENSIONLESS, 0),
+    POSITIVE("bore_diameter", GR_Q_LENGTH, 0),
+    POSITIVE("mass", GR_Q_MASS, 0),
+    NAME("material", 0),
+    NONNEG("polar_inertia", GR_Q_INERTIA, 0),
+    NONNEG("diametral_inertia", GR_Q_INERTIA, 0),
+    NONNEG("eccentricity", GR_Q_LENGTH, 0),
+    ANYNUM("unbalance_phase", GR_Q_ANGLE, 0),
+};
+
+static const gr__keydef bearing_keys[] = {
+    NAME("name", 0),
+    NAME("shaft", GR__REQ),
+    NONNEG("position", GR_Q_LENGTH, GR__REQ),
+    ENUM("law", law_names),
+    NONNEG("stiffness", GR_Q_STIFFNESS, 0),
+    NONNEG("damping", GR_Q_DAMPING, 0),
+    NONNEG("kxx", GR_Q_STIFFNESS, 0),
+    NONNEG("kyy", GR_Q_STIFFNESS, 0),
+    ANYNUM("kxy", GR_Q_STIFFNESS, 0),
+    ANYNUM("kyx", GR_Q_STIFFNESS, 0),
+    NONNEG("cxx", GR_Q_DAMPING, 0),
+    NONNEG("cyy", GR_Q_DAMPING, 0),
+    ANYNUM("cxy", GR_Q_DAMPING, 0),
+    ANYNUM("cyx", GR_Q_DAMPING, 0),
+    NONNEG("axial_stiffness", GR_Q_STIFFNESS, 0),
+    NONNEG("axial_damping", GR_Q_DAMPING, 0),
+    NONNEG("tilting_stiffness", GR_Q_ROT_STIFFNESS, 0),
+    NONNEG("tilting_damping", GR_Q_ROT_DAMPING, 0),
+    NONNEG("torsional_stiffness", GR_Q_ROT_STIFFNESS, 0),
+    NONNEG("torsional_damping", GR_Q_ROT_DAMPING, 0),
+};
+
+static const gr__keydef mesh_keys[] = {
+    NAME("name", 0),
+    NAME("driver", GR__REQ),
+    NAME("driven", GR__REQ),
+    ANYNUM("position_angle", GR_Q_ANGLE, 0),
+    POSITIVE("stiffness", GR_Q_STIFFNESS, GR__REQ),
+    NONNEG("damping", GR_Q_DAMPING, 0),
+    POSITIVE("center_distance", GR_Q_LENGTH, 0),
+};
+
+static const gr__keydef drive_keys[] = {
+    NAME("shaft", 0),
+    NONNEG("position", GR_Q_LENGTH, 0),
+    NONNEG("torque", GR_Q_TORQUE, 0),
+    NONNEG("power", GR_Q_POWER, 0),
+};
+
+static const gr__keydef load_keys[] = {
+    NAME("shaft", 0),
+    NONNEG("position", GR_Q_LENGTH, 0),
+    NONNEG("torque", GR_Q_TORQUE, 0),
+};
+
+static const gr__keydef operating_keys[] = {
+    POSITIVE("speed", GR_Q_ANGULAR_SPEED, GR__REQ),
+    KIND("range", GR__K_LIST, 0),
+};
+static const gr__keydef range_item = POSITIVE("range", GR_Q_ANGULAR_SPEED, 0);
+
+static const gr__keydef model_keys[] = {
+    ENUM("beam", beam_names),
+    KIND("rotary_inertia", GR__K_BOOL, 0),
+    KIND("gyroscopic", GR__K_BOOL, 0),
+    NONNEG("rayleigh_alpha", GR_Q_INVERSE_TIME, 0),
+    NONNEG("rayleigh_beta", GR_Q_TIME, 0),
+    NONNEG("gravity", GR_Q_ACCELERATION, 0),
+};
+
+static const gr__keydef reference_keys[] = {KIND("shaft_stiffness", GR__K_MAP, 0)};
+static const gr__keydef reference_stiffness = POSITIVE("shaft_stiffness", GR_Q_STIFFNESS, 0);
+
+/* ---- helpers ---------------------------------------------------------------------------------- */
+
+static void set_src(loader_t *L, gr_source_t *src, const gr__ynode *node) {
+  snprintf(src->file, sizeof src->file, "%s", L->c.file);
+  src->line = node ? node->line : 0;
+  src->column = node ? node->column : 0;
+}
+
+static void *alloc_items(loader_t *L, size_t n, size_t size) {
+  void *p = calloc(n ? n : 1, size);
+  if (!p && !L->c.nomem) {
+    L->c.nomem = true;
+    gr_error_add(L->c.err, GR_E_NOMEM, "%s: out of memory", L->c.file);
+  }
+  return p;
+}
+
+static const char *entity_name(const void *base, size_t stride, size_t i) {
+  return (const char *)base + i * stride;
+}
+
+/* Reports a name already used by an earlier entry of the same list. */
+static void check_unique(loader_t *L, gr__map *m, const char *list_path, const void *base, size_t stride,
+                         size_t i, const gr_source_t *srcs, size_t src_stride) {
+  const char *name = entity_name(base, stride, i);
+  if (!name[0])
+    return;
+  for (size_t j = 0; j < i; j++) {
+    if (strcmp(entity_name(base, stride, j), name) != 0)
+      continue;
+    const gr_source_t *s = (const gr_source_t *)((const char *)srcs + j * src_stride);
+    char path[GR__PATH_LEN];
+    gr__path_key(path, m->path, "name");
+    gr__report(&L->c, gr__map_at(m, "name"), path, name, "duplicate name (%s[%zu] at line %d has it too)",
+               list_path, j, s->line);
+    return;
+  }
+}
+
+/* Looks a name up in a list of entities; reports an unknown name with the known ones. */
+static gr__got resolve(loader_t *L, gr__map *m, const char *key, const char *what, const void *base, size_t n,
+                       size_t stride, size_t *idx) {
+  char name[GR_NAME_MAX];
+  gr__got g = gr__get_name(m, key, name, sizeof name);
+  if (g != GR__GOT_OK)
+    return g;
+  for (size_t i = 0; i < n; i++)
+    if (strcmp(entity_name(base, stride, i), name) == 0) {
+      *idx = i;
+      return GR__GOT_OK;
+    }
+  /* Materials and shafts are required lists: their absence is already reported, and an
+   * "unknown" on every reference to them would bury that one real error. */
+  if (n == 0 && (strcmp(what, "material") == 0 || strcmp(what, "shaft") == 0))
+    return GR__GOT_BAD;
+  char known[512];
+  size_t o = 0, best = (size_t)-1;
+  const char *suggest = NULL;
+  known[0] = '\0';
+  for (size_t i = 0; i < n; i++) {
+    const char *k = entity_name(base, stride, i);
+    if (!k[0])
+      continue;
+    if (o < sizeof known)
+      o += (size_t)snprintf(known + o, sizeof known - o, "%s%s", o ? ", " : "", k);
+    size_t d = gr__edit_distance(name, k);
+    if (d < best) {
+      best = d;
+      suggest = k;
+    }
+  }
+  char path[GR__PATH_LEN], hint[128] = "";
+  gr__path_key(path, m->path, key);
+  if (suggest && (best <= 2 || best * 3 <= strlen(name)))
+    snprintf(hint, sizeof hint, "; did you mean '%s'?", suggest);
+  if (known[0])
+    gr__report(&L->c, gr__map_value(m, key), path, name, "unknown %s (known: %s)%s", what, known, hint);
+  else
+    gr__report(&L->c, gr__map_value(m, key), path, name, "unknown %s (none is defined)", what);
+  return GR__GOT_BAD;
+}
+
+static const char *mm(double meters, char *buf, size_t len) {
+  snprintf(buf, len, "%.6g mm", meters * 1e3);
+  return buf;
+}
+
+/* A position read from `key` must lie on the shaft; tiny overshoots from unit conversion are
+ * clamped. Skipped when the shaft's own length is in error. */
+static bool check_position(loader_t *L, gr__map *m, const char *key, size_t shaft, double *pos) {
+  if (!L->shaft_ok[shaft])
+    return false;
+  const gr_shaft_t *s = &L->sys->shafts[shaft];
+  double len = gr_shaft_length(s), tol = 1e-9 * len;
+  if (*pos < -tol || *pos > len + tol) {
+    char path[GR__PATH_LEN], b1[64];
+    gr__path_key(path, m->path, key);
+    gr__report(&L->c, gr__map_value(m, key), path, gr__map_text(m, key),
+               "must lie on the shaft, from 0 to %s (shaft '%s' is %s long)", mm(len, b1, sizeof b1), s->name,
+               b1);
+    return false;
+  }
+  *pos = fmin(fmax(*pos, 0.0), len);
+  return true;
+}
+
+/* Outer diameter of the shaft at a position; at a shoulder the larger of the two, which is
+ * what a bore sliding on from either side must clear. */
+static double shaft_od_at(const gr_shaft_t *s, double pos) {
+  double z = 0.0, od = 0.0, tol = 1e-9 * gr_shaft_length(s);
+  for (size_t i = 0; i < s->n_segments; i++) {
+    double z1 = z + s->segments[i].length;
+    if (pos >= z - tol && pos <= z1 + tol && s->segments[i].outer_diameter > od)
+      od = s->segments[i].outer_diameter;
+    z = z1;
+  }
+  return od;
+}
+
+static bool rel_equal(double a, double b, double rel) {
+  return fabs(a - b) <= rel * fmax(fabs(a), fabs(b));
+}
+
+/* Principal moments of a rigid body obey Ip <= Id + Id (triangle inequality about the axis). */
+static void check_inertias(loader_t *L, gr__map *m, double ip, double id) {
+  if (ip <= 2.0 * id * (1.0 + 1e-6))
+    return;
+  char path[GR__PATH_LEN];
+  gr__path_key(path, m->path, "polar_inertia");
+  gr__report(&L->c, gr__map_value(m, "polar_inertia"), path, gr__map_text(m, "polar_inertia"),
+             "must not exceed 2 x diametral_inertia (%s) for a rigid body; are the two swapped?",
+             gr__map_text(m, "diametral_inertia"));
+}
+
+/* ---- sections --------------------------------------------------------------------------------- */
+
+static void parse_materials(loader_t *L, const gr__ynode *node, const char *path) {
+  gr_system_t *sys = L->sys;
+  size_t n = gr__list_open(&L->c, node, path, true);
+  if (!n || !(sys->materials = alloc_items(L, n, sizeof *sys->materials)))
+    return;
+  sys->n_materials = n;
+  for (size_t i = 0; i < n; i++) {
+    gr_material_t *mat = &sys->materials[i];
+    char ipath[GR__PATH_LEN], kpath[GR__PATH_LEN];
+    gr__path_index(ipath, path, i);
+    gr__map m;
+    set_src(L, &mat->src, node->kids[i]);
+    if (!gr__map_open(&m, &L->c, node->kids[i], ipath, material_keys, N_OF(material_keys)))
+      continue;
+    if (gr__get_name(&m, "name", mat->name, sizeof mat->name) == GR__GOT_OK)
+      check_unique(L, &m, path, sys->materials, sizeof *mat, i, &sys->materials[0].src, sizeof *mat);
+    bool e_ok = gr__get_num(&m, "youngs_modulus", &mat->youngs_modulus) == GR__GOT_OK;
+    double nu = 0.0;
+    gr__got g_got = gr__get_num(&m, "shear_modulus", &mat->shear_modulus);
+    gr__got nu_got = gr__get_num(&m, "poisson_ratio", &nu);
+    gr__get_num(&m, "density", &mat->density);
+    bool has_g = gr__map_has(&m, "shear_modulus"), has_nu = gr__map_has(&m, "poisson_ratio");
+    if (has_g && has_nu) {
+      gr__path_key(kpath, ipath, "poisson_ratio");
+      gr__report(&L->c, gr__map_value(&m, "poisson_ratio"), kpath, gr__map_text(&m, "poisson_ratio"),
+                 "give shear_modulus or poisson_ratio, not both (shear_modulus is %s)",
+                 gr__map_text(&m, "shear_modulus"));
+    } else if (!has_g && !has_nu) {
+      gr__path_key(kpath, ipath, "shear_modulus");
+      gr__report(&L->c, m.node, kpath, NULL,
+                 "missing required key 'shear_modulus' (or give 'poisson_ratio')");
+    } else if (nu_got == GR__GOT_OK && e_ok) {
+      mat->shear_modulus = mat->youngs_modulus / (2.0 * (1.0 + nu));
+    } else if (g_got == GR__GOT_OK && e_ok) {
+      double implied = mat->youngs_modulus / (2.0 * mat->shear_modulus) - 1.0;
+      if (!(implied < 0.5)) {
+        gr__path_key(kpath, ipath, "shear_modulus");
+        gr__report(&L->c, gr__map_value(&m, "shear_modulus"), kpath, gr__map_text(&m, "shear_modulus"),
+                   "with youngs_modulus %s this implies a Poisson ratio of %.4g; an isotropic material "
+                   "needs shear_modulus > youngs_modulus / 3",
+                   gr__map_text(&m, "youngs_modulus"), implied);
+      }
+    }
+  }
+}
+
+static void parse_shafts(loader_t *L, const gr__ynode *node, const char *path) {
+  gr_system_t *sys = L->sys;
+  size_t n = gr__list_open(&L->c, node, path, true);
+  if (!n || !(sys->shafts = alloc_items(L, n, sizeof *sys->shafts)))
+    return;
+  sys->n_shafts = n;
+  if (!(L->shaft_ok = alloc_items(L, n, sizeof *L->shaft_ok)))
+    return;
+  for (size_t i = 0; i < n; i++) {
+    gr_shaft_t *sh = &sys->shafts[i];
+    char ipath[GR__PATH_LEN], kpath[GR__PATH_LEN];
+    gr__path_index(ipath, path, i);
+    gr__map m;
+    sh->element_length = 0.025;
+    set_src(L, &sh->src, node->kids[i]);
+    if (!gr__map_open(&m, &L->c, node->kids[i], ipath, shaft_keys, N_OF(shaft_keys)))
+      continue;
+    if (gr__get_name(&m, "name", sh->name, sizeof sh->name) == GR__GOT_OK)
+      check_unique(L, &m, path, sys->shafts, sizeof *sh, i, &sys->shafts[0].src, sizeof *sh);
+    gr__get_num(&m, "element_length", &sh->element_length);
+
+    gr__path_key(kpath, ipath, "segments");
+    const gr__ynode *segs = gr__map_value(&m, "segments");
+    size_t ns = gr__list_open(&L->c, segs, kpath, true);
+    if (!ns || !(sh->segments = alloc_items(L, ns, sizeof *sh->segments)))
+      continue;
+    sh->n_segments = ns;
+    bool ok = true;
+    for (size_t j = 0; j < ns; j++) {
+      gr_segment_t *seg = &sh->segments[j];
+      char spath[GR__PATH_LEN], dpath[GR__PATH_LEN];
+      gr__path_index(spath, kpath, j);
+      gr__map sm;
+      set_src(L, &seg->src, segs->kids[j]);
+      if (!gr__map_open(&sm, &L->c, segs->kids[j], spath, segment_keys, N_OF(segment_keys))) {
+        ok = false;
+        continue;
+      }
+      ok &= gr__get_num(&sm, "length", &seg->length) == GR__GOT_OK;
+      bool od_ok = gr__get_num(&sm, "outer_diameter", &seg->outer_diameter) == GR__GOT_OK;
+      bool id_ok = gr__get_num(&sm, "inner_diameter", &seg->inner_diameter) != GR__GOT_BAD;
+      ok &= od_ok && id_ok;
+      if (od_ok && id_ok && seg->inner_diameter >= seg->outer_diameter) {
+        gr__path_key(dpath, spath, "inner_diameter");
+        gr__report(&L->c, gr__map_value(&sm, "inner_diameter"), dpath, gr__map_text(&sm, "inner_diameter"),
+                   "must be smaller than outer_diameter (%s)", gr__map_text(&sm, "outer_diameter"));
+        ok = false;
+      }
+      resolve(L, &sm, "material", "material", sys->materials, sys->n_materials, sizeof *sys->materials,
+              &seg->material);
+      long ne = 0;
+      if (gr__get_int(&sm, "elements", &ne) == GR__GOT_OK)
+        seg->elements = (size_t)ne;
+    }
+    L->shaft_ok[i] = ok;
+  }
+}
+
+/* The shaft and position of a component; true when both are valid and the position is on it. */
+static bool parse_placement(loader_t *L, gr__map *m, size_t *shaft, double *pos) {
+  gr_system_t *sys = L->sys;
+  bool s_ok =
+      resolve(L, m, "shaft", "shaft", sys->shafts, sys->n_shafts, sizeof *sys->shafts, shaft) == GR__GOT_OK;
+  bool p_ok = gr__get_num(m, "position", pos) == GR__GOT_OK;
+  return s_ok && p_ok && check_position(L, m, "position", *shaft, pos);
+}
+
+static void missing(loader_t *L, gr__map *m, const char *key, const char *why) {
+  char kpath[GR__PATH_LEN];
+  gr__path_key(kpath, m->path, key);
+  gr__report(&L->c, m->node, kpath, NULL, "missing key '%s' (%s)", key, why);
+}
+
+static void parse_disks(loader_t *L, const gr__ynode *node, const char *path) {
+  gr_system_t *sys = L->sys;
+  size_t n = gr__list_open(&L->c, node, path, false);
+  if (!n || !(sys->disks = alloc_items(L, n, sizeof *sys->disks)))
+    return;
+  sys->n_disks = n;
+  static const char *const inertial[] = {"mass", "polar_inertia", "diametral_inertia"};
+  static const char *const geometric[] = {"outer_diameter", "width", "material"};
+  for (size_t i = 0; i < n; i++) {
+    gr_disk_t *d = &sys->disks[i];
+    char ipath[GR__PATH_LEN], kpath[GR__PATH_LEN];
+    gr__path_index(ipath, path, i);
+    gr__map m;
+    snprintf(d->name, sizeof d->name, "disk%zu", i + 1);
+    set_src(L, &d->src, node->kids[i]);
+    if (!gr__map_open(&m, &L->c, node->kids[i], ipath, disk_keys, N_OF(disk_keys)))
+      continue;
+    gr__get_name(&m, "name", d->name, sizeof d->name);
+    check_unique(L, &m, path, sys->disks, sizeof *d, i, &sys->disks[0].src, sizeof *d);
+    bool placed = parse_placement(L, &m, &d->shaft, &d->position);
+
+    bool m_ok = gr__get_num(&m, "mass", &d->mass) == GR__GOT_OK;
+    bool ip_ok = gr__get_num(&m, "polar_inertia", &d->polar_inertia) == GR__GOT_OK;
+    bool id_ok = gr__get_num(&m, "diametral_inertia", &d->diametral_inertia) == GR__GOT_OK;
+    size_t n_inertial = 0;
+    for (size_t k = 0; k < 3; k++)
+      n_inertial += gr__map_has(&m, inertial[k]);
+
+    bool od_ok = gr__get_num(&m, "outer_diameter", &d->outer_diameter) == GR__GOT_OK;
+    bool w_ok = gr__get_num(&m, "width", &d->width) == GR__GOT_OK;
+    gr__got bore_got = gr__get_num(&m, "inner_diameter", &d->inner_diameter);
+    size_t mat = 0;
+    gr__got mat_got = gr__map_has(&m, "material") ? resolve(L, &m, "material", "material", sys->materials,
+                                                            sys->n_materials, sizeof *sys->materials, &mat)
+                                                  : GR__GOT_NONE;
+    bool bore_ok = bore_got == GR__GOT_OK;
+    if (bore_got == GR__GOT_NONE && placed) {
+      d->inner_diameter = shaft_od_at(&sys->shafts[d->shaft], d->position);
+      bore_ok = true;
+    }
+    if (od_ok && bore_ok && d->inner_diameter >= d->outer_diameter) {
+      char b1[64];
+      gr__path_key(kpath, ipath, "inner_diameter");
+      if (bore_got == GR__GOT_OK)
+        gr__report(&L->c, gr__map_value(&m, "inner_diameter"), kpath, gr__map_text(&m, "inner_diameter"),
+                   "must be smaller than outer_diameter (%s)", gr__map_text(&m, "outer_diameter"));
+      else {
+        gr__path_key(kpath, ipath, "outer_diameter");
+        gr__report(&L->c, gr__map_value(&m, "outer_diameter"), kpath, gr__map_text(&m, "outer_diameter"),
+                   "must be larger than the shaft's outer diameter there (%s, the default inner_diameter)",
+                   mm(d->inner_diameter, b1, sizeof b1));
+      }
+      bore_ok = false;
+    }
+
+    if (n_inertial == 3) {
+      if (m_ok && ip_ok && id_ok)
+        check_inertias(L, &m, d->polar_inertia, d->diametral_inertia);
+    } else if (n_inertial > 0) {
+      for (size_t k = 0; k < 3; k++)
+        if (!gr__map_has(&m, inertial[k]))
+          missing(L, &m, inertial[k], "mass, polar_inertia and diametral_inertia go together");
+    } else {
+      for (size_t k = 0; k < 3; k++)
+        if (!gr__map_has(&m, geometric[k]))
+          missing(L, &m, geometric[k],
+                  "a disk needs mass, polar_inertia and diametral_inertia, or outer_diameter, width and "
+                  "material");
+      if (od_ok && w_ok && bore_ok && mat_got == GR__GOT_OK) {
+        double o = d->outer_diameter, b = d->inner_diameter, w = d->width;
+        d->mass = sys->materials[mat].density * PI * (o * o - b * b) * w / 4.0;
+        d->polar_inertia = d->mass * (o * o + b * b) / 8.0;
+        d->diametral_inertia = d->polar_inertia / 2.0 + d->mass * w * w / 12.0;
+      }
+    }
+  }
+}
+
+static void parse_gears(loader_t *L, const gr__ynode *node, const char *path) {
+  gr_system_t *sys = L->sys;
+  size_t n = gr__list_open(&L->c, node, path, false);
+  if (!n || !(sys->gears = alloc_items(L, n, sizeof *sys->gears)))
+    return;
+  sys->n_gears = n;
+  if (!(L->gear_ok = alloc_items(L, n, sizeof *L->gear_ok)))
+    return;
+  for (size_t i = 0; i < n; i++) {
+    gr_gear_t *g = &sys->gears[i];
+    char ipath[GR__PATH_LEN], kpath[GR__PATH_LEN], b1[64];
+    gr__path_index(ipath, path, i);
+    gr__map m;
+    g->normal_pressure_angle = 20.0 * DEG;
+    g->addendum_coefficient = 1.0;
+    g->dedendum_coefficient = 1.25;
+    set_src(L, &g->src, node->kids[i]);
+    if (!gr__map_open(&m, &L->c, node->kids[i], ipath, gear_keys, N_OF(gear_keys)))
+      continue;
+    if (gr__get_name(&m, "name", g->name, sizeof g->name) == GR__GOT_OK)
+      check_unique(L, &m, path, sys->gears, sizeof *g, i, &sys->gears[0].src, sizeof *g);
+    bool shaft_ok = resolve(L, &m, "shaft", "shaft", sys->shafts, sys->n_shafts, sizeof *sys->shafts,
+                            &g->shaft) == GR__GOT_OK;
+    bool placed = gr__get_num(&m, "position", &g->position) == GR__GOT_OK && shaft_ok &&
+                  check_position(L, &m, "position", g->shaft, &g->position);
+    long z = 0;
+    bool z_ok = gr__get_int(&m, "teeth", &z) == GR__GOT_OK;
+    g->teeth = (int)z;
+    bool mn_ok = gr__get_num(&m, "normal_module", &g->normal_module) == GR__GOT_OK;
+    bool beta_ok = gr__get_num(&m, "helix_angle", &g->helix_angle) != GR__GOT_BAD;
+    bool an_ok = gr__get_num(&m, "pressure_angle", &g->normal_pressure_angle) != GR__GOT_BAD;
+    int hand = 0;
+    gr__got hand_got = gr__get_enum(&m, "hand", &hand);
+    bool hand_ok = hand_got != GR__GOT_BAD;
+    if (beta_ok && g->helix_angle == 0.0) {
+      g->hand = GR_HAND_SPUR;
+    } else {
+      g->hand = (gr_hand)hand;
+      if (beta_ok && hand_got == GR__GOT_NONE) {
+        missing(L, &m, "hand", "required when helix_angle > 0: right or left");
+        hand_ok = false;
+      }
+    }
+    bool b_ok = gr__get_num(&m, "face_width", &g->face_width) == GR__GOT_OK;
+    gr__got rb_got = gr__get_num(&m, "base_radius", &g->base_radius);
+    bool ha_ok = gr__get_num(&m, "addendum", &g->addendum_coefficient) != GR__GOT_BAD;
+    bool hf_ok = gr__get_num(&m, "dedendum", &g->dedendum_coefficient) != GR__GOT_BAD;
+    (void)ha_ok;
+    gr__got bore_got = gr__get_num(&m, "bore_diameter", &g->bore_diameter);
+    gr__got mass_got = gr__get_num(&m, "mass", &g->mass);
+    size_t mat = 0;
+    gr__got mat_got = gr__map_has(&m, "material") ? resolve(L, &m, "material", "material", sys->materials,
+                                                            sys->n_materials, sizeof *sys->materials, &mat)
+                                                  : GR__GOT_NONE;
+    gr__got ip_got = gr__get_num(&m, "polar_inertia", &g->polar_inertia);
+    gr__got id_got = gr__get_num(&m, "diametral_inertia", &g->diametral_inertia);
+    gr__get_num(&m, "eccentricity", &g->eccentricity);
+    gr__get_num(&m, "unbalance_phase", &g->unbalance_phase);
+
+    bool geo_ok = z_ok && mn_ok && beta_ok && an_ok;
+    if (geo_ok) {
+      double beta = g->helix_angle;
+      g->transverse_pressure_angle = atan(tan(g->normal_pressure_angle) / cos(beta));
+      g->pitch_radius = g->teeth * g->normal_module / (2.0 * cos(beta));
+      g->base_helix_angle = atan(tan(beta) * cos(g->transverse_pressure_angle));
+      if (rb_got == GR__GOT_OK) {
+        g->base_radius_given = true;
+        if (g->base_radius >= g->pitch_radius) {
+          gr__path_key(kpath, ipath, "base_radius");
+          gr__report(&L->c, gr__map_value(&m, "base_radius"), kpath, gr__map_text(&m, "base_radius"),
+                     "must be smaller than the pitch radius z m_n / (2 cos beta) = %s",
+                     mm(g->pitch_radius, b1, sizeof b1));
+        }
+      } else {
+        g->base_radius = g->pitch_radius * cos(g->transverse_pressure_angle);
+      }
+    }
+    L->gear_ok[i] = geo_ok && shaft_ok && hand_ok;
+
+    bool bore_ok = bore_got == GR__GOT_OK;
+    if (bore_got == GR__GOT_NONE && placed) {
+      g->bore_diameter = shaft_od_at(&sys->shafts[g->shaft], g->position);
+      bore_ok = true;
+    }
+    if (geo_ok && hf_ok && bore_ok) {
+      double root = 2.0 * (g->pitch_radius - g->dedendum_coefficient * g->normal_module);
+      if (g->bore_diameter >= root) {
+        const char *key = bore_got == GR__GOT_OK ? "bore_diameter" : "teeth";
+        gr__path_key(kpath, ipath, key);
+        gr__report(&L->c, gr__map_at(&m, key), kpath, gr__map_text(&m, key),
+                   "the bore (%s) must be smaller than the root diameter (%s)",
+                   mm(g->bore_diameter, b1, sizeof b1), mm(root, b1 + 32, 32));
+        bore_ok = false;
+      }
+    }
+
+    /* Mass and inertias of an annulus from the pitch circle to the bore, as the brief's default. */
+    bool have_mass = mass_got == GR__GOT_OK;
+    if (mass_got == GR__GOT_NONE && mat_got == GR__GOT_NONE)
+      missing(L, &m, "material", "needed to compute the gear's mass when 'mass' is not given");
+    if (mass_got == GR__GOT_NONE && mat_got == GR__GOT_OK && geo_ok && b_ok && bore_ok) {
+      double ro = g->pitch_radius, ri = g->bore_diameter / 2.0;
+      g->mass = sys->materials[mat].density * PI * (ro * ro - ri * ri) * g->face_width;
+      have_mass = true;
+    }
+    if (have_mass && geo_ok && b_ok && bore_ok) {
+      double ro = g->pitch_radius, ri = g->bore_diameter / 2.0, b = g->face_width;
+      if (ip_got == GR__GOT_NONE)
+        g->polar_inertia = g->mass * (ro * ro + ri * ri) / 2.0;
+      if (id_got == GR__GOT_NONE)
+        g->diametral_inertia = g->mass * (3.0 * (ro * ro + ri * ri) + b * b) / 12.0;
+    }
+    if (ip_got == GR__GOT_OK && id_got == GR__GOT_OK)
+      check_inertias(L, &m, g->polar_inertia, g->diametral_inertia);
+  }
+}
+
+static void parse_bearings(loader_t *L, const gr__ynode *node, const char *path) {
+  gr_system_t *sys = L->sys;
+  size_t n = gr__list_open(&L->c, node, path, false);
+  if (!n || !(sys->bearings = alloc_items(L, n, sizeof *sys->bearings)))
+    return;
+  sys->n_bearings = n;
+  for (size_t i = 0; i < n; i++) {
+    gr_bearing_t *b = &sys->bearings[i];
+    char ipath[GR__PATH_LEN], kpath[GR__PATH_LEN];
+    gr__path_index(ipath, path, i);
+    gr__map m;
+    snprintf(b->name, sizeof b->name, "bearing%zu", i + 1);
+    set_src(L, &b->src, node->kids[i]);
+    if (!gr__map_open(&m, &L->c, node->kids[i], ipath, bearing_keys, N_OF(bearing_keys)))
+      continue;
+    gr__get_name(&m, "name", b->name, sizeof b->name);
+    check_unique(L, &m, path, sys->bearings, sizeof *b, i, &sys->bearings[0].src, sizeof *b);
+    parse_placement(L, &m, &b->shaft, &b->position);
+    int law = 0;
+    gr__get_enum(&m, "law", &law);
+    b->law = (gr_bearing_law)law;
+
+    /* The isotropic shorthands and the per-direction keys must not both be given: which one wins
+     * would be a silent guess. */
+    static const struct {
+      const char *shorthand, *xx, *yy;
+    } pairs[] = {{"stiffness", "kxx", "kyy"}, {"damping", "cxx", "cyy"}};
+    double *targets[2][2] = {{&b->kxx, &b->kyy}, {&b->cxx, &b->cyy}};
+    for (size_t k = 0; k < 2; k++) {
+      double v = 0.0;
+      bool has_short = gr__get_num(&m, pairs[k].shorthand, &v) == GR__GOT_OK;
+      if (has_short)
+        *targets[k][0] = *targets[k][1] = v;
+      const char *dirs[2] = {pairs[k].xx, pairs[k].yy};
+      for (size_t d = 0; d < 2; d++) {
+        if (!gr__map_has(&m, dirs[d]))
+          continue;
+        if (gr__map_has(&m, pairs[k].shorthand)) {
+          gr__path_key(kpath, ipath, dirs[d]);
+          gr__report(&L->c, gr__map_value(&m, dirs[d]), kpath, gr__map_text(&m, dirs[d]),
+                     "give either %s (sets %s = %s) or %s/%s, not both", pairs[k].shorthand, pairs[k].xx,
+                     pairs[k].yy, pairs[k].xx, pairs[k].yy);
+          continue;
+        }
+        gr__get_num(&m, dirs[d], targets[k][d]);
+      }
+    }
+    gr__get_num(&m, "kxy", &b->kxy);
+    gr__get_num(&m, "kyx", &b->kyx);
+    gr__get_num(&m, "cxy", &b->cxy);
+    gr__get_num(&m, "cyx", &b->cyx);
+    gr__get_num(&m, "axial_stiffness", &b->kzz);
+    gr__get_num(&m, "axial_damping", &b->czz);
+    gr__get_num(&m, "tilting_stiffness", &b->ktilt);
+    gr__get_num(&m, "tilting_damping", &b->ctilt);
+    gr__get_num(&m, "torsional_stiffness", &b->ktorsion);
+    gr__get_num(&m, "torsional_damping", &b->ctorsion);
+  }
+}
+
+static void check_mesh_pair(loader_t *L, gr__map *m, const gr_mesh_t *me, bool cd_given, double cd) {
+  const gr_system_t *sys = L->sys;
+  const gr_gear_t *g1 = &sys->gears[me->gear1], *g2 = &sys->gears[me->gear2];
+  char kpath[GR__PATH_LEN], b1[64], b2[64];
+  gr__path_key(kpath, m->path, "driven");
+  const gr__ynode *at = gr__map_value(m, "driven");
+  if (me->gear1 == me->gear2) {
+    gr__report(&L->c, at, kpath, g2->name, "a gear cannot mesh with itself (driver is '%s' too)", g1->name);
+    return;
+  }
+  if (!L->gear_ok[me->gear1] || !L->gear_ok[me->gear2])
+    return;
+  if (g1->shaft == g2->shaft) {
+    gr__report(&L->c, at, kpath, g2->name,
+               "is on shaft '%s', like the driver gear '%s'; a mesh joins gears on two different shafts",
+               sys->shafts[g2->shaft].name, g1->name);
+    return;
+  }
+  bool ok = true;
+  if (!rel_equal(g1->normal_module, g2->normal_module, 1e-9)) {
+    gr__report(&L->c, at, kpath, g2->name,
+               "normal_module %s differs from the driver gear '%s' (%s); meshing gears need the same module",
+               mm(g2->normal_module, b2, sizeof b2), g1->name, mm(g1->normal_module, b1, sizeof b1));
+    ok = false;
+  }
+  if (!rel_equal(g1->normal_pressure_angle, g2->normal_pressure_angle, 1e-9)) {
+    gr__report(&L->c, at, kpath, g2->name,
+               "pressure_angle %.6g deg differs from the driver gear '%s' (%.6g deg); meshing gears need the "
+               "same normal pressure angle",
+               g2->normal_pressure_angle / DEG, g1->name, g1->normal_pressure_angle / DEG);
+    ok = false;
+  }
+  if (!rel_equal(g1->helix_angle, g2->helix_angle, 1e-9)) {
+    gr__report(&L->c, at, kpath, g2->name,
+               "helix_angle %.6g deg differs from the driver gear '%s' (%.6g deg); gears on parallel shafts "
+               "need the same helix angle",
+               g2->helix_angle / DEG, g1->name, g1->helix_angle / DEG);
+    ok = false;
+  } else if (g1->hand != GR_HAND_SPUR && g1->hand == g2->hand) {
+    gr__report(&L->c, at, kpath, g2->name,
+               "has a %s-hand helix like the driver gear '%s'; gears on parallel shafts need opposite hands",
+               hand_names[g2->hand], g1->name);
+    ok = false;
+  }
+  if (!ok || !cd_given)
+    return;
+  if (fabs(cd - me->center_distance) > 1e-3 * me->center_distance) {
+    char b3[64];
+    gr__path_key(kpath, m->path, "center_distance");
+    gr__report(
+        &L->c, gr__map_value(m, "center_distance"), kpath, gr__map_text(m, "center_distance"),
+        "must equal the sum of the pitch radii, %s ('%s' %s + '%s' %s), within 0.1 %% (no profile shift)",
+        mm(me->center_distance, b3, sizeof b3), g1->name, mm(g1->pitch_radius, b1, sizeof b1), g2->name,
+        mm(g2->pitch_radius, b2, sizeof b2));
+  }
+}
+
+static void parse_meshes(loader_t *L, const gr__ynode *node, const char *path) {
+  gr_system_t *sys = L->sys;
+  size_t n = gr__list_open(&L->c, node, path, false);
+  if (!n || !(sys->meshes = alloc_items(L, n, sizeof *sys->meshes)))
+    return;
+  sys->n_meshes = n;
+  if (!(L->mesh_ok = alloc_items(L, n, sizeof *L->mesh_ok)))
+    return;
+  for (size_t i = 0; i < n; i++) {
+    gr_mesh_t *me = &sys->meshes[i];
+    char ipath[GR__PATH_LEN];
+    gr__path_index(ipath, path, i);
+    gr__map m;
+    snprintf(me->name, sizeof me->name, "mesh%zu", i + 1);
+    set_src(L, &me->src, node->kids[i]);
+    if (!gr__map_open(&m, &L->c, node->kids[i], ipath, mesh_keys, N_OF(mesh_keys)))
+      continue;
+    gr__get_name(&m, "name", me->name, sizeof me->name);
+    check_unique(L, &m, path, sys->meshes, sizeof *me, i, &sys->meshes[0].src, sizeof *me);
+    bool ok1 = resolve(L, &m, "driver", "gear", sys->gears, sys->n_gears, sizeof *sys->gears, &me->gear1) ==
+               GR__GOT_OK;
+    bool ok2 = resolve(L, &m, "driven", "gear", sys->gears, sys->n_gears, sizeof *sys->gears, &me->gear2) ==
+               GR__GOT_OK;
+    gr__get_num(&m, "position_angle", &me->position_angle);
+    gr__get_num(&m, "stiffness", &me->stiffness);
+    gr__get_num(&m, "damping", &me->damping);
+    double cd = 0.0;
+    bool cd_given = gr__get_num(&m, "center_distance", &cd) == GR__GOT_OK;
+    L->mesh_ok[i] = ok1 && ok2;
+    if (ok1 && ok2) {
+      me->center_distance = sys->gears[me->gear1].pitch_radius + sys->gears[me->gear2].pitch_radius;
+      check_mesh_pair(L, &m, me, cd_given, cd);
+    }
+  }
+}
+
+static void parse_operating(loader_t *L, const gr__ynode *node, const char *path) {
+  gr_operating_t *op = &L->sys->operating;
+  gr__map m;
+  set_src(L, &op->src, node);
+  if (!node || !gr__map_open(&m, &L->c, node, path, operating_keys, N_OF(operating_keys)))
+    return;
+  L->speed_ok = gr__get_num(&m, "speed", &op->speed) == GR__GOT_OK;
+  op->speed_min = op->speed_max = op->speed;
+  const gr__ynode *range = gr__map_value(&m, "range");
+  if (!range)
+    return;
+  char kpath[GR__PATH_LEN], ipath[GR__PATH_LEN], buf[256];
+  gr__path_key(kpath, path, "range");
+  if (range->kind != GR__Y_SEQ || range->n_kids != 2) {
+    gr__report(&L->c, range, kpath, gr__show(range, buf, sizeof buf),
+               "expected a list of two speeds, [minimum, maximum]");
+    return;
+  }
+  double lo = 0.0, hi = 0.0;
+  gr__path_index(ipath, kpath, 0);
+  bool ok = gr__scalar_num(&L->c, range->kids[0], ipath, &range_item, &lo) == GR__GOT_OK;
+  gr__path_index(ipath, kpath, 1);
+  ok &= gr__scalar_num(&L->c, range->kids[1], ipath, &range_item, &hi) == GR__GOT_OK;
+  if (!ok)
+    return;
+  if (!(lo < hi)) {
+    gr__report(&L->c, range, kpath, gr__show(range, buf, sizeof buf),
+               "the minimum (first) must be smaller than the maximum (second)");
+    return;
+  }
+  op->speed_min = lo;
+  op->speed_max = hi;
+}
+
+static void parse_torque(loader_t *L, const gr__ynode *node, const char *path, bool is_drive,
+                         size_t shaft_default, gr_torque_t *t) {
+  gr_system_t *sys = L->sys;
+  gr__map m;
+  t->shaft = shaft_default;
+  bool placed_default = true;
+  set_src(L, &t->src, node);
+  if (node && gr__map_open(&m, &L->c, node, path, is_drive ? drive_keys : load_keys,
+                           is_drive ? N_OF(drive_keys) : N_OF(load_keys))) {
+    gr__got sg = resolve(L, &m, "shaft", "shaft", sys->shafts, sys->n_shafts, sizeof *sys->shafts, &t->shaft);
+    if (sg == GR__GOT_BAD)
+      t->shaft = shaft_default;
+    gr__got pg = gr__get_num(&m, "position", &t->position);
+    if (pg == GR__GOT_OK && sg != GR__GOT_BAD && sys->n_shafts > 0)
+      check_position(L, &m, "position", t->shaft, &t->position);
+    placed_default = pg == GR__GOT_NONE;
+    gr__get_num(&m, "torque", &t->torque);
+    t->given = gr__map_has(&m, "torque");
+    if (is_drive && gr__map_has(&m, "power")) {
+      double power = 0.0;
+      bool pw = gr__get_num(&m, "power", &power) == GR__GOT_OK;
+      char kpath[GR__PATH_LEN];
+      if (t->given) {
+        gr__path_key(kpath, path, "power");
+        gr__report(&L->c, gr__map_value(&m, "power"), kpath, gr__map_text(&m, "power"),
+                   "give torque or power, not both (torque is %s)", gr__map_text(&m, "torque"));
+      } else if (pw && L->speed_ok) {
+        t->torque = power / sys->operating.speed;
+        t->given = true;
+      }
+    }
+  }
+  /* Drive defaults to the shaft start, load to the shaft end: input and output ends. */
+  if (placed_default)
+    t->position = (!is_drive && t->shaft < sys->n_shafts) ? gr_shaft_length(&sys->shafts[t->shaft]) : 0.0;
+}
+
+static void parse_model(loader_t *L, const gr__ynode *node, const char *path) {
+  gr_model_options_t *o = &L->sys->options;
+  gr__map m;
+  if (!node || !gr__map_open(&m, &L->c, node, path, model_keys, N_OF(model_keys)))
+    return;
+  int beam = 0;
+  if (gr__get_enum(&m, "beam", &beam) == GR__GOT_OK)
+    o->beam = (gr_beam_theory)beam;
+  gr__get_bool(&m, "rotary_inertia", &o->rotary_inertia);
+  gr__get_bool(&m, "gyroscopic", &o->gyroscopic);
+  gr__get_num(&m, "rayleigh_alpha", &o->rayleigh_alpha);
+  gr__get_num(&m, "rayleigh_beta", &o->rayleigh_beta);
+  double g = 9.81;
+  if (gr__get_num(&m, "gravity", &g) == GR__GOT_OK)
+    o->gravity[1] = -g;
+}
+
+static void parse_reference(loader_t *L, const gr__ynode *node, const char *path) {
+  gr_system_t *sys = L->sys;
+  gr__map m;
+  if (!node || !gr__map_open(&m, &L->c, node, path, reference_keys, N_OF(reference_keys)))
+    return;
+  const gr__ynode *ks = gr__map_value(&m, "shaft_stiffness");
+  char kpath[GR__PATH_LEN], buf[256];
+  gr__path_key(kpath, path, "shaft_stiffness");
+  if (!ks || gr__ynode_is_null(ks))
+    return;
+  if (ks->kind != GR__Y_MAP) {
+    gr__report(&L->c, ks, kpath, gr__show(ks, buf, sizeof buf),
+               "expected a mapping of shaft name to stiffness ('driver: 2.61e7 N/m')");
+    return;
+  }
+  for (size_t i = 0; i + 1 < ks->n_kids; i += 2) {
+    const gr__ynode *k = ks->kids[i], *v = ks->kids[i + 1];
+    if (k->kind != GR__Y_SCALAR) {
+      gr__report(&L->c, k, kpath, NULL, "keys must be shaft names");
+      continue;
+    }
+    char epath[GR__PATH_LEN];
+    gr__path_key(epath, kpath, k->text);
+    bool dup = false;
+    for (size_t j = 0; j < i && !dup; j += 2)
+      if (ks->kids[j]->kind == GR__Y_SCALAR && strcmp(ks->kids[j]->text, k->text) == 0) {
+        gr__report(&L->c, k, epath, NULL, "duplicate key '%s' (first given at line %d)", k->text,
+                   ks->kids[j]->line);
+        dup = true;
+      }
+    if (dup)
+      continue;
+    size_t idx = sys->n_shafts;
+    for (size_t s = 0; s < sys->n_shafts; s++)
+      if (strcmp(sys->shafts[s].name, k->text) == 0)
+        idx = s;
+    double val = NAN;
+    if (gr__scalar_num(&L->c, v, epath, &reference_stiffness, &val) != GR__GOT_OK)
+      continue;
+    if (idx == sys->n_shafts) {
+      char known[512];
+      size_t o = 0;
+      known[0] = '\0';
+      for (size_t s = 0; s < sys->n_shafts && o < sizeof known; s++)
+        o += (size_t)snprintf(known + o, sizeof known - o, "%s%s", s ? ", " : "", sys->shafts[s].name);
+      gr__report(&L->c, k, epath, NULL, "unknown shaft '%s' (known: %s)", k->text, known);
+    } else if (idx >= N_OF(sys->reference_shaft_stiffness)) {
+      gr__report(&L->c, k, epath, NULL, "reference values are kept for the first %zu shafts only",
+                 N_OF(sys->reference_shaft_stiffness));
+    } else {
+      sys->reference_shaft_stiffness[idx] = val;
+    }
+  }
+}
+
+/* The study name defaults to the file's base name without .yaml / .yml, made a valid name. */
+static void default_name(const char *file, char *out, size_t len) {
+  const char *base = strrchr(file, '/');
+  base = base ? base + 1 : file;
+  size_t n = strlen(base);
+  if (n > 5 && strcmp(base + n - 5, ".yaml") == 0)
+    n -= 5;
+  else if (n > 4 && strcmp(base + n - 4, ".yml") == 0)
+    n -= 4;
+  if (n >= len)
+    n = len - 1;
+  for (size_t i = 0; i < n; i++) {
+    char c = base[i];
+    bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+              c == '-' || (c == '.' && i > 0);
+    out[i] = ok ? c : '_';
+  }
+  out[n] = '\0';
+  if (n == 0)
+    snprintf(out, len, "study");
+}
+
+static void parse_study(loader_t *L, const gr__ynode *node, const char *path) {
+  gr_system_t *sys = L->sys;
+  default_name(L->c.file, sys->name, sizeof sys->name);
+  gr__map m;
+  if (!node || !gr__map_open(&m, &L->c, node, path, study_keys, N_OF(study_keys)))
+    return;
+  gr__get_name(&m, "name", sys->name, sizeof sys->name);
+  gr__get_text(&m, "title", sys->title, sizeof sys->title);
+}
+
+static void walk(loader_t *L, const gr__ynode *root) {
+  gr_system_t *sys = L->sys;
+  gr__map top;
+  if (!gr__map_open(&top, &L->c, root, "", top_keys, N_OF(top_keys)))
+    return;
+  parse_study(L, gr__map_value(&top, "study"), "study");
+  parse_materials(L, gr__map_value(&top, "materials"), "materials");
+  parse_shafts(L, gr__map_value(&top, "shafts"), "shafts");
+  if (L->c.nomem)
+    return;
+  parse_disks(L, gr__map_value(&top, "disks"), "disks");
+  parse_gears(L, gr__map_value(&top, "gears"), "gears");
+  parse_bearings(L, gr__map_value(&top, "bearings"), "bearings");
+  if (L->c.nomem)
+    return;
+  parse_meshes(L, gr__map_value(&top, "meshes"), "meshes");
+  parse_operating(L, gr__map_value(&top, "operating"), "operating");
+  if (L->c.nomem)
+    return;
+
+  size_t drive_default = 0;
+  if (sys->n_meshes > 0 && L->mesh_ok && L->mesh_ok[0])
+    drive_default = sys->gears[sys->meshes[0].gear1].shaft;
+  parse_torque(L, gr__map_value(&top, "drive"), "drive", true, drive_default, &sys->drive);
+  sys->driver_shaft = sys->drive.shaft;
+  /* The load sits where the power leaves: the last mesh's driven gear. */
+  size_t load_default = sys->drive.shaft;
+  if (sys->n_meshes > 0 && L->mesh_ok && L->mesh_ok[sys->n_meshes - 1])
+    load_default = sys->gears[sys->meshes[sys->n_meshes - 1].gear2].shaft;
+  parse_torque(L, gr__map_value(&top, "load"), "load", false, load_default, &sys->load);
+
+  parse_model(L, gr__map_value(&top, "model"), "model");
+  parse_reference(L, gr__map_value(&top, "reference"), "reference");
+}
+
+static void init_defaults(gr_system_t *sys) {
+  memset(sys, 0, sizeof *sys);
+  sys->options.beam = GR_BEAM_EULER_BERNOULLI;
+  sys->options.rotary_inertia = true;
+  sys->options.gyroscopic = true;
+  sys->options.gravity[1] = -9.81;
+  for (size_t i = 0; i < N_OF(sys->reference_shaft_stiffness); i++)
+    sys->reference_shaft_stiffness[i] = NAN;
+}
+
+gr_status gr_config_load_string(const char *text, size_t len, const char *name, gr_system_t *sys,
+                                gr_error_t *err) {
+  if (!sys)
+    return gr_error_add(err, GR_E_INTERNAL, "gr_config_load_string: no system to fill");
+  memset(sys, 0, sizeof *sys);
+  if (!name)
+    name = "(string)";
+  if (!text)
+    return gr_error_add(err, GR_E_INTERNAL, "%s: no text to load", name);
+
+  gr__ynode *root = NULL;
+  gr_status st = gr__yaml_parse(text, len, name, &root, err);
+  if (st != GR_OK)
+    return st;
+
+  init_defaults(sys);
+  snprintf(sys->source_file, sizeof sys->source_file, "%s", name);
+  loader_t L;
+  memset(&L, 0, sizeof L);
+  L.c.file = name;
+  L.c.err = err;
+  L.sys = sys;
+  if (!root || gr__ynode_is_null(root)) {
+    gr__ynode start = {.kind = GR__Y_SCALAR, .line = 1, .column = 1};
+    gr__report(&L.c, root ? root : &start, "", NULL,
+               "the study file is empty (expected a mapping with materials, shafts and operating)");
+  } else {
+    walk(&L, root);
+  }
+  gr__flush(&L.c);
+  gr__ynode_free(root);
+  free(L.shaft_ok);
+  free(L.gear_ok);
+  free(L.mesh_ok);
+  if (L.c.nomem || L.c.n_errors > 0) {
+    gr_system_free(sys);
+    return L.c.nomem ? GR_E_NOMEM : GR_E_INPUT;
+  }
+  return GR_OK;
+}
+
+gr_status gr_config_load(const char *path, gr_system_t *sys, gr_error_t *err) {
+  if (sys)
+    memset(sys, 0, sizeof *sys);
+  if (!path)
+    return gr_error_add(err, GR_E_INTERNAL, "gr_config_load: no path");
+  FILE *f = fopen(path, "rb");
+  if (!f)
+    return gr_error_add(err, GR_E_IO, "%s: error: cannot open the study file: %s", path, strerror(errno));
+  size_t cap = 4096, len = 0;
+  char *buf = malloc(cap);
+  gr_status st = GR_OK;
+  while (buf) {
+    if (len + 1 >= cap) {
+      if (cap >= MAX_FILE_BYTES) {
+        st = gr_error_add(err, GR_E_INPUT, "%s: error: the study file is larger than %u MiB", path,
+                          MAX_FILE_BYTES >> 20);
+        break;
+      }
+      char *nb = realloc(buf, cap * 2);
+      if (!nb) {
+        free(buf);
+        buf = NULL;
+        break;
+      }
+      buf = nb;
+      cap *= 2;
+    }
+    size_t got = fread(buf + len, 1, cap - len - 1, f);
+    len += got;
+    if (got == 0) {
+      if (ferror(f))
+        st = gr_error_add(err, GR_E_IO, "%s: error: cannot read the study file: %s", path, strerror(errno));
+      break;
+    }
+  }
+  fclose(f);
+  if (!buf)
+    return gr_error_add(err, GR_E_NOMEM, "%s: error: out of memory reading the study file", path);
+  if (st == GR_OK) {
+    buf[len] = '\0';
+    st = gr_config_load_string(buf, len, path, sys, err);
+  }
+  free(buf);
+  return st;
+}

@@ -1,0 +1,806 @@
+/* Complex modes of  M X'' + (C + Omega G) X' + K X = 0  through the first-order form
+ *   x = [X; X'],  x' = A x,  A = [[0, I], [-M^-1 K, -M^-1 (C + Omega G)]].
+ *
+ * Decisions:
+ * - Rigid-body count: eigenvalues w^2 of K phi = w^2 M phi (dsygvd) with |w^2| <= 1e-10 max|w^2|.
+ *   The relative floor sits far above the rounding level of dsygvd (~1e-16 max|w^2| times a modest
+ *   growth factor) and far below any real mode: with a 1e6 rad/s top mode (fine axial elements) it
+ *   is 10 rad/s, below any flexible mode a gear rotor has. A relative rule also covers K == 0.
+ * - Those 2 n_rb state eigenvalues of smallest |lambda| are the rigid-body ones (0 and -alpha with
+ *   Rayleigh alpha M, or a near-zero Jordan pair without damping); they are dropped and replaced by
+ *   n_rb rigid modes whose shapes are the M-orthonormal null-space vectors (real and clean, where
+ *   the state-space vectors of a Jordan pair are ill-conditioned).
+ * - Whirl: see classify_whirl; degenerate pairs are first rotated within their eigenspace into the
+ *   most forward and most backward combinations (split_degenerate_pair).
+ */
+#include "modal_internal.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define GR_TWO_PI 6.283185307179586476925286766559
+
+/* Kinetic-energy share that makes a mode lateral, axial or torsional rather than coupled. */
+#define GR_KIND_SHARE_MIN 0.8
+/* Null space of K relative to M: |w^2| <= this times the largest |w^2| (see the top comment). */
+#define GR_RIGID_REL_TOL 1e-10
+/* Below this lateral share a mode has no meaningful orbit. */
+#define GR_WHIRL_LATERAL_MIN 0.05
+/* A station votes on the whirl only if its mass-weighted squared amplitude is at least this
+ * fraction of the largest station's (amplitude ~3 % of the largest), so rounding noise on nodes
+ * that hardly move cannot make a mode mixed. */
+#define GR_WHIRL_STATION_MIN 1e-3
+/* (r+^2 - r-^2) / (r+^2 + r-^2) within this of 0 is a planar orbit (minor/major axis < 5e-4):
+ * it votes for neither direction. */
+#define GR_WHIRL_PLANAR_TOL 1e-3
+/* Two complex eigenvalues this close (relative) span one eigenspace. */
+#define GR_DEGENERATE_TOL 1e-8
+/* Partial solves (Campbell): candidates beyond the n_low lowest non-rigid modes. */
+#define GR_EXTRA_MODES 4
+#define GR_WN_RATIO    1.5
+
+const char *gr_whirl_name(gr_whirl whirl) {
+  switch (whirl) {
+  case GR_WHIRL_FORWARD:
+    return "forward";
+  case GR_WHIRL_BACKWARD:
+    return "backward";
+  case GR_WHIRL_MIXED:
+    return "mixed";
+  case GR_WHIRL_NONE:
+    return "none";
+  }
+  return "unknown";
+}
+
+const char *gr_mode_kind_name(gr_mode_kind k) {
+  switch (k) {
+  case GR_KIND_LATERAL:
+    return "lateral";
+  case GR_KIND_TORSIONAL:
+    return "torsional";
+  case GR_KIND_AXIAL:
+    return "axial";
+  case GR_KIND_COUPLED:
+    return "coupled";
+  case GR_KIND_RIGID:
+    return "rigid";
+  }
+  return "unknown";
+}
+
+static double rpm(double speed) {
+  return speed * 60.0 / GR_TWO_PI;
+}
+
+void gr__modal_ctx_free(gr__modal_ctx_t *ctx) {
+  if (!ctx)
+    return;
+  if (!ctx->shared) {
+    free(ctx->minv);
+    free(ctx->rigid);
+    free(ctx->stations);
+    free(ctx->dir);
+  }
+  free(ctx->A);
+  free(ctx->H);
+  free(ctx->T);
+  free(ctx->vr);
+  free(ctx->wr);
+  free(ctx->wi);
+  free(ctx->wr_copy);
+  free(ctx->scale);
+  free(ctx->tau);
+  free(ctx->work);
+  free(ctx->select);
+  free(ctx->ifail);
+  free(ctx->order);
+  free(ctx->mphi);
+  memset(ctx, 0, sizeof *ctx);
+}
+
+static gr_dir dof_dir(const gr_model_t *model, size_t i) {
+  return model->dofs ? model->dofs[i].dir : (gr_dir)(i % GR_DOF_PER_NODE);
+}
+
+static size_t dof_node(const gr_model_t *model, size_t i) {
+  return model->dofs ? model->dofs[i].node : i / GR_DOF_PER_NODE;
+}
+
+static double node_sense(const gr_model_t *model, size_t node) {
+  if (!model->nodes || !model->spin_ratio || node >= model->n_nodes)
+    return 1.0;
+  size_t shaft = model->nodes[node].shaft;
+  if (shaft >= model->n_shafts)
+    return 1.0;
+  return model->spin_ratio[shaft] < 0.0 ? -1.0 : 1.0;
+}
+
+static gr_status build_stations(gr__modal_ctx_t *ctx, gr_error_t *err) {
+  const gr_model_t *model = ctx->model;
+  size_t n = ctx->n, n_nodes = 0;
+  for (size_t i = 0; i < n; i++) {
+    size_t node = dof_node(model, i);
+    if (node + 1 > n_nodes)
+      n_nodes = node + 1;
+  }
+  size_t *map = gr_calloc(n_nodes * GR_DOF_PER_NODE, sizeof *map, err);
+  ctx->stations = gr_calloc(2 * n_nodes, sizeof *ctx->stations, err);
+  if (!map || !ctx->stations) {
+    free(map);
+    return GR_E_NOMEM;
+  }
+  for (size_t k = 0; k < n_nodes * GR_DOF_PER_NODE; k++)
+    map[k] = SIZE_MAX;
+  for (size_t i = 0; i < n; i++) {
+    gr_dir d = dof_dir(model, i);
+    if ((int)d >= 0 && (int)d < GR_DOF_PER_NODE)
+      map[dof_node(model, i) * GR_DOF_PER_NODE + (size_t)d] = i;
+  }
+  const gr_dir pairs[2][2] = {{GR_DIR_X, GR_DIR_Y}, {GR_DIR_RX, GR_DIR_RY}};
+  for (size_t node = 0; node < n_nodes; node++) {
+    for (int p = 0; p < 2; p++) {
+      size_t a = map[node * GR_DOF_PER_NODE + pairs[p][0]], b = map[node * GR_DOF_PER_NODE + pairs[p][1]];
+      if (a == SIZE_MAX || b == SIZE_MAX)
+        continue;
+      gr__station_t *s = &ctx->stations[ctx->n_stations++];
+      s->a = a;
+      s->b = b;
+      s->ma = model->M[a + a * n];
+      s->mb = model->M[b + b * n];
+      s->sense = node_sense(model, node);
+    }
+  }
+  free(map);
+  return GR_OK;
+}
+
+static gr_status rigid_subspace(gr__modal_ctx_t *ctx, gr_error_t *err) {
+  const gr_model_t *model = ctx->model;
+  size_t n = ctx->n;
+  lapack_int ln = (lapack_int)n;
+  double *k = gr_calloc(n * n, sizeof *k, err), *m = gr_calloc(n * n, sizeof *m, err);
+  double *w = gr_calloc(n, sizeof *w, err);
+  gr_status st = GR_OK;
+  double *work = NULL;
+  lapack_int *iwork = NULL;
+  if (!k || !m || !w) {
+    st = GR_E_NOMEM;
+    goto done;
+  }
+  memcpy(k, model->K, n * n * sizeof *k);
+  memcpy(m, model->M, n * n * sizeof *m);
+  double qwork = 0.0;
+  lapack_int qiwork = 0;
+  lapack_int info =
+      LAPACKE_dsygvd_work(LAPACK_COL_MAJOR, 1, 'V', 'L', ln, k, ln, m, ln, w, &qwork, -1, &qiwork, -1);
+  if (info == 0) {
+    lapack_int lwork = (lapack_int)qwork + 1;
+    work = gr_calloc((size_t)lwork, sizeof *work, err);
+    iwork = gr_calloc((size_t)qiwork, sizeof *iwork, err);
+    if (!work || !iwork) {
+      st = GR_E_NOMEM;
+      goto done;
+    }
+    info =
+        LAPACKE_dsygvd_work(LAPACK_COL_MAJOR, 1, 'V', 'L', ln, k, ln, m, ln, w, work, lwork, iwork, qiwork);
+  }
+  if (info != 0) {
+    st = gr_error_add(err, GR_E_NUMERIC,
+                      "modal: the undamped eigenproblem K phi = w^2 M phi failed (LAPACK dsygvd info %d)",
+                      (int)info);
+    goto done;
+  }
+  double wmax = 0.0;
+  for (size_t i = 0; i < n; i++)
+    wmax = fmax(wmax, fabs(w[i]));
+  double tol = GR_RIGID_REL_TOL * wmax;
+  /* w is ascending, so the |w^2| <= tol set is one contiguous run. */
+  size_t first = n, count = 0;
+  for (size_t i = 0; i < n; i++) {
+    if (fabs(w[i]) <= tol) {
+      if (first == n)
+        first = i;
+      count++;
+    }
+  }
+  ctx->n_rb = count;
+  if (count > 0) {
+    ctx->rigid = gr_calloc(n * count, sizeof *ctx->rigid, err);
+    if (!ctx->rigid) {
+      st = GR_E_NOMEM;
+      goto done;
+    }
+    memcpy(ctx->rigid, k + first * n, n * count * sizeof *k);
+  }
+done:
+  free(k);
+  free(m);
+  free(w);
+  free(work);
+  free(iwork);
+  return st;
+}
+
+static lapack_int query(lapack_int info, double q) {
+  return info == 0 ? (lapack_int)q + 1 : 1;
+}
+
+static lapack_int lmax(lapack_int a, lapack_int b) {
+  return a > b ? a : b;
+}
+
+/* The speed-dependent part: state matrix, eigenvectors and LAPACK workspaces. */
+static gr_status alloc_workspace(gr__modal_ctx_t *ctx, gr_error_t *err) {
+  size_t n = ctx->n, ns = ctx->ns;
+  lapack_int lns = (lapack_int)ns;
+  ctx->A = gr_calloc(ns * ns, sizeof(double), err);
+  ctx->H = gr_calloc(ns * ns, sizeof(double), err);
+  ctx->T = gr_calloc(ns * ns, sizeof(double), err);
+  ctx->vr = gr_calloc(ns * ns, sizeof(double), err);
+  ctx->wr = gr_calloc(ns, sizeof(double), err);
+  ctx->wi = gr_calloc(ns, sizeof(double), err);
+  ctx->wr_copy = gr_calloc(ns, sizeof(double), err);
+  ctx->scale = gr_calloc(ns, sizeof(double), err);
+  ctx->tau = gr_calloc(ns, sizeof(double), err);
+  ctx->select = gr_calloc(ns, sizeof(lapack_logical), err);
+  ctx->ifail = gr_calloc(ns, sizeof(lapack_int), err);
+  ctx->order = gr_calloc(ns, sizeof(size_t), err);
+  ctx->mphi = gr_calloc(n, sizeof(double complex), err);
+  if (!ctx->A || !ctx->H || !ctx->T || !ctx->vr || !ctx->wr || !ctx->wi || !ctx->wr_copy || !ctx->scale ||
+      !ctx->tau || !ctx->select || !ctx->ifail || !ctx->order || !ctx->mphi)
+    return GR_E_NOMEM;
+  /* One workspace, sized for the largest of the routines both paths call (dhsein: (ns + 2) ns). */
+  double q = 0.0;
+  lapack_int lwork = (lns + 2) * lns;
+  lwork = lmax(lwork, query(LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'V', lns, ctx->A, lns, ctx->wr, ctx->wi,
+                                               NULL, 1, ctx->vr, lns, &q, -1),
+                            q));
+  lwork = lmax(lwork,
+               query(LAPACKE_dgehrd_work(LAPACK_COL_MAJOR, lns, 1, lns, ctx->A, lns, ctx->tau, &q, -1), q));
+  lwork = lmax(lwork, query(LAPACKE_dhseqr_work(LAPACK_COL_MAJOR, 'E', 'N', lns, 1, lns, ctx->T, lns, ctx->wr,
+                                                ctx->wi, NULL, 1, &q, -1),
+                            q));
+  lwork = lmax(lwork, query(LAPACKE_dormhr_work(LAPACK_COL_MAJOR, 'L', 'N', lns, lns, 1, lns, ctx->A, lns,
+                                                ctx->tau, ctx->vr, lns, &q, -1),
+                            q));
+  ctx->lwork = lwork;
+  ctx->work = gr_calloc((size_t)lwork, sizeof(double), err);
+  return ctx->work ? GR_OK : GR_E_NOMEM;
+}
+
+gr_status gr__modal_ctx_init(gr__modal_ctx_t *ctx, const gr_model_t *model, gr_error_t *err) {
+  memset(ctx, 0, sizeof *ctx);
+  if (!model || model->n_dof == 0 || !model->M || !model->K)
+    return gr_error_add(err, GR_E_INPUT, "modal: the model has no DOF or no mass or stiffness matrix");
+  size_t n = model->n_dof;
+  if (n > 20000) /* keeps (ns + 2) ns inside a 32-bit lapack_int */
+    return gr_error_add(err, GR_E_INPUT, "modal: %zu DOF is too many for a dense eigenproblem", n);
+  ctx->model = model;
+  ctx->n = n;
+  ctx->ns = 2 * n;
+  lapack_int ln = (lapack_int)n;
+
+  ctx->minv = gr_calloc(3 * n * n, sizeof(double), err);
+  ctx->dir = gr_calloc(n, sizeof(gr_dir), err);
+  double *chol = gr_calloc(n * n, sizeof(double), err);
+  gr_status st = GR_OK;
+  if (!ctx->minv || !ctx->dir || !chol) {
+    st = GR_E_NOMEM;
+    goto fail;
+  }
+  for (size_t i = 0; i < n; i++)
+    ctx->dir[i] = dof_dir(model, i);
+
+  /* One Cholesky factor serves M^-1 K, M^-1 C and M^-1 G; they do not depend on the speed, so a
+   * Campbell sweep only rescales the last block. */
+  memcpy(chol, model->M, n * n * sizeof(double));
+  lapack_int info = LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'L', ln, chol, ln);
+  if (info != 0) {
+    st = gr_error_add(err, GR_E_NUMERIC,
+                      "modal: the mass matrix is not positive definite (LAPACK dpotrf info %d: leading minor "
+                      "%d)",
+                      (int)info, (int)info);
+    goto fail;
+  }
+  memcpy(ctx->minv, model->K, n * n * sizeof(double));
+  if (model->C)
+    memcpy(ctx->minv + n * n, model->C, n * n * sizeof(double));
+  if (model->G)
+    memcpy(ctx->minv + 2 * n * n, model->G, n * n * sizeof(double));
+  info = LAPACKE_dpotrs_work(LAPACK_COL_MAJOR, 'L', ln, 3 * ln, chol, ln, ctx->minv, ln);
+  if (info != 0) {
+    st = gr_error_add(err, GR_E_NUMERIC, "modal: solving with the mass matrix failed (LAPACK dpotrs info %d)",
+                      (int)info);
+    goto fail;
+  }
+  free(chol);
+  chol = NULL;
+
+  st = rigid_subspace(ctx, err);
+  if (st == GR_OK)
+    st = build_stations(ctx, err);
+  if (st == GR_OK)
+    st = alloc_workspace(ctx, err);
+  if (st != GR_OK)
+    goto fail;
+  return GR_OK;
+fail:
+  free(chol);
+  gr__modal_ctx_free(ctx);
+  return st;
+}
+
+gr_status gr__modal_ctx_share(gr__modal_ctx_t *dst, const gr__modal_ctx_t *src, gr_error_t *err) {
+  memset(dst, 0, sizeof *dst);
+  dst->model = src->model;
+  dst->shared = true;
+  dst->n = src->n;
+  dst->ns = src->ns;
+  dst->minv = src->minv;
+  dst->n_rb = src->n_rb;
+  dst->rigid = src->rigid;
+  dst->stations = src->stations;
+  dst->n_stations = src->n_stations;
+  dst->dir = src->dir;
+  gr_status st = alloc_workspace(dst, err);
+  if (st != GR_OK)
+    gr__modal_ctx_free(dst);
+  return st;
+}
+
+static void build_state(gr__modal_ctx_t *ctx, double speed) {
+  size_t n = ctx->n, ns = ctx->ns;
+  double *A = ctx->A;
+  const double *mk = ctx->minv, *mc = ctx->minv + n * n, *mg = ctx->minv + 2 * n * n;
+  memset(A, 0, ns * ns * sizeof *A);
+  for (size_t j = 0; j < n; j++) {
+    A[j + (n + j) * ns] = 1.0;
+    double *lower_left = A + n + j * ns, *lower_right = A + n + (n + j) * ns;
+    for (size_t i = 0; i < n; i++) {
+      lower_left[i] = -mk[i + j * n];
+      lower_right[i] = -(mc[i + j * n] + speed * mg[i + j * n]);
+    }
+  }
+}
+
+/* One eigenvalue (of a conjugate pair: the one with Im > 0) and where its vector is. */
+typedef struct {
+  double complex lambda;
+  double wn;
+  size_t j;        /* index in wr/wi */
+  size_t col;      /* first column in vr */
+  bool complex_;   /* vector in columns col (real part) and col + 1 (imaginary part) */
+  size_t n_states; /* 1 for a real eigenvalue, 2 for a pair */
+} cand_t;
+
+static int cmp_cand(const void *pa, const void *pb) {
+  const cand_t *a = pa, *b = pb;
+  if (a->wn != b->wn)
+    return a->wn < b->wn ? -1 : 1;
+  if (cimag(a->lambda) != cimag(b->lambda))
+    return cimag(a->lambda) < cimag(b->lambda) ? -1 : 1;
+  if (creal(a->lambda) != creal(b->lambda))
+    return creal(a->lambda) > creal(b->lambda) ? -1 : 1;
+  return a->j < b->j ? -1 : (a->j > b->j);
+}
+
+/* Candidates sorted by |lambda|, then the 2 n_rb state eigenvalues nearest zero dropped. Returns
+ * the index of the first non-rigid candidate. A conjugate pair straddling the boundary is dropped
+ * whole: half a pair cannot be a mode. */
+static size_t gather(const gr__modal_ctx_t *ctx, cand_t *cand, size_t *n_cand) {
+  size_t m = 0;
+  for (size_t j = 0; j < ctx->ns; j++) {
+    if (ctx->wi[j] < 0.0)
+      continue;
+    cand_t *c = &cand[m++];
+    c->lambda = CMPLX(ctx->wr[j], ctx->wi[j]);
+    c->wn = cabs(c->lambda);
+    c->j = j;
+    c->col = j;
+    c->complex_ = ctx->wi[j] > 0.0;
+    c->n_states = c->complex_ ? 2 : 1;
+  }
+  qsort(cand, m, sizeof *cand, cmp_cand);
+  size_t removed = 0, k = 0;
+  while (removed < 2 * ctx->n_rb && k < m)
+    removed += cand[k++].n_states;
+  *n_cand = m;
+  return k;
+}
+
+static void mass_times(const gr__modal_ctx_t *ctx, const double complex *phi, double complex *out) {
+  size_t n = ctx->n;
+  const double *M = ctx->model->M;
+  for (size_t i = 0; i < n; i++)
+    out[i] = 0.0;
+  for (size_t j = 0; j < n; j++) {
+    double complex pj = phi[j];
+    if (pj == 0.0)
+      continue;
+    const double *col = M + j * n;
+    for (size_t i = 0; i < n; i++)
+      out[i] += col[i] * pj;
+  }
+}
+
+static void normalise(double complex *phi, size_t n) {
+  size_t imax = 0;
+  double amax = -1.0;
+  for (size_t i = 0; i < n; i++) {
+    double a = cabs(phi[i]);
+    if (a > amax) {
+      amax = a;
+      imax = i;
+    }
+  }
+  if (!(amax > 0.0))
+    return;
+  double complex s = phi[imax];
+  for (size_t i = 0; i < n; i++)
+    phi[i] /= s;
+  phi[imax] = 1.0; /* exactly, not (s / s) rounded */
+}
+
+static void energy_shares(gr__modal_ctx_t *ctx, const double complex *phi, gr_mode_t *mode) {
+  mass_times(ctx, phi, ctx->mphi);
+  double lat = 0.0, ax = 0.0, tor = 0.0;
+  for (size_t i = 0; i < ctx->n; i++) {
+    double e = creal(conj(phi[i]) * ctx->mphi[i]);
+    switch (ctx->dir[i]) {
+    case GR_DIR_Z:
+      ax += e;
+      break;
+    case GR_DIR_RZ:
+      tor += e;
+      break;
+    default:
+      lat += e;
+      break;
+    }
+  }
+  /* Consistent mass couples DOF within a group only, so group sums are >= 0 up to rounding. */
+  lat = fmax(lat, 0.0);
+  ax = fmax(ax, 0.0);
+  tor = fmax(tor, 0.0);
+  double total = lat + ax + tor;
+  if (total > 0.0) {
+    mode->share_lateral = lat / total;
+    mode->share_axial = ax / total;
+    mode->share_torsional = tor / total;
+  }
+  if (mode->share_lateral >= GR_KIND_SHARE_MIN)
+    mode->kind = GR_KIND_LATERAL;
+  else if (mode->share_axial >= GR_KIND_SHARE_MIN)
+    mode->kind = GR_KIND_AXIAL;
+  else if (mode->share_torsional >= GR_KIND_SHARE_MIN)
+    mode->kind = GR_KIND_TORSIONAL;
+  else
+    mode->kind = GR_KIND_COUPLED;
+}
+
+/* Squared forward and backward orbit radii (times 4) of a station, in the frame of its shaft's own
+ * spin. With x = Re(ux e^{iwt}), x + iy = (ux + i uy)/2 e^{iwt} + conj(ux - i uy)/2 e^{-iwt}; tilts
+ * (rx, ry) rotate with the slope (ry, -rx), so the same formula applies. */
+static void station_radii(const gr__station_t *s, const double complex *phi, double *fw, double *bw) {
+  double complex a = phi[s->a], b = phi[s->b];
+  double p = creal(a + I * b) * creal(a + I * b) + cimag(a + I * b) * cimag(a + I * b);
+  double m = creal(a - I * b) * creal(a - I * b) + cimag(a - I * b) * cimag(a - I * b);
+  if (s->sense < 0.0) {
+    *fw = m;
+    *bw = p;
+  } else {
+    *fw = p;
+    *bw = m;
+  }
+}
+
+static double station_weight(const gr__station_t *s, const double complex *phi) {
+  double a = cabs(phi[s->a]), b = cabs(phi[s->b]);
+  return s->ma * a * a + s->mb * b * b;
+}
+
+/* FORWARD when every significant station whirls forward, BACKWARD when every one whirls backward,
+ * MIXED when both occur, NONE when the lateral share is negligible or every significant orbit is
+ * planar (a degenerate pair that could not be split). */
+static gr_whirl classify_whirl(const gr__modal_ctx_t *ctx, const double complex *phi, double share_lateral) {
+  if (share_lateral < GR_WHIRL_LATERAL_MIN || ctx->n_stations == 0)
+    return GR_WHIRL_NONE;
+  double wmax = 0.0;
+  for (size_t s = 0; s < ctx->n_stations; s++)
+    wmax = fmax(wmax, station_weight(&ctx->stations[s], phi));
+  if (!(wmax > 0.0))
+    return GR_WHIRL_NONE;
+  bool fwd = false, bwd = false;
+  for (size_t s = 0; s < ctx->n_stations; s++) {
+    const gr__station_t *st = &ctx->stations[s];
+    if (station_weight(st, phi) < GR_WHIRL_STATION_MIN * wmax)
+      continue;
+    double f, b;
+    station_radii(st, phi, &f, &b);
+    if (!(f + b > 0.0))
+      continue;
+    double d = (f - b) / (f + b);
+    if (d > GR_WHIRL_PLANAR_TOL)
+      fwd = true;
+    else if (d < -GR_WHIRL_PLANAR_TOL)
+      bwd = true;
+  }
+  if (fwd && bwd)
+    return GR_WHIRL_MIXED;
+  if (fwd)
+    return GR_WHIRL_FORWARD;
+  if (bwd)
+    return GR_WHIRL_BACKWARD;
+  return GR_WHIRL_NONE;
+}
+
+/* At a speed where a pair is degenerate (isotropic supports at rest) LAPACK returns an arbitrary
+ * basis of the 2-D eigenspace, often two planar orbits. Any basis is correct, so pick the one that
+ * separates the whirl directions: the extremes of the forward fraction F(v) / (F(v) + B(v)), a
+ * 2x2 generalised Hermitian eigenproblem. The forward-most combination goes to the higher
+ * frequency, as in the limit of a small positive speed for spin about +z. This also keeps MAC
+ * tracking out of a speed-0 start well defined. */
+static void split_degenerate_pair(const gr__modal_ctx_t *ctx, double complex *p0, double complex *p1) {
+  double complex F[2][2] = {{0}}, S[2][2] = {{0}};
+  const double complex *v[2] = {p0, p1};
+  for (size_t s = 0; s < ctx->n_stations; s++) {
+    const gr__station_t *st = &ctx->stations[s];
+    double w = 0.5 * (st->ma + st->mb);
+    double complex f[2], b[2];
+    for (int k = 0; k < 2; k++) {
+      double complex a = v[k][st->a], c = v[k][st->b];
+      f[k] = st->sense < 0.0 ? a - I * c : a + I * c;
+      b[k] = st->sense < 0.0 ? a + I * c : a - I * c;
+    }
+    for (int r = 0; r < 2; r++)
+      for (int c = 0; c < 2; c++) {
+        F[r][c] += w * conj(f[r]) * f[c];
+        S[r][c] += w * (conj(f[r]) * f[c] + conj(b[r]) * b[c]);
+      }
+  }
+  double complex detS = S[0][0] * S[1][1] - S[0][1] * S[1][0];
+  double trS = creal(S[0][0] + S[1][1]);
+  if (!(trS > 0.0) || cabs(detS) <= 1e-12 * trS * trS)
+    return; /* no lateral content, or the two vectors are (nearly) parallel */
+  /* X = S^-1 F */
+  double complex X[2][2];
+  X[0][0] = (S[1][1] * F[0][0] - S[0][1] * F[1][0]) / detS;
+  X[0][1] = (S[1][1] * F[0][1] - S[0][1] * F[1][1]) / detS;
+  X[1][0] = (-S[1][0] * F[0][0] + S[0][0] * F[1][0]) / detS;
+  X[1][1] = (-S[1][0] * F[0][1] + S[0][0] * F[1][1]) / detS;
+  double complex tr = X[0][0] + X[1][1], det = X[0][0] * X[1][1] - X[0][1] * X[1][0];
+  double complex disc = csqrt(tr * tr / 4.0 - det);
+  double complex mu[2] = {tr / 2.0 - disc, tr / 2.0 + disc};
+  if (cabs(mu[1] - mu[0]) < 1e-6)
+    return; /* every combination whirls alike: nothing to separate */
+  if (creal(mu[0]) > creal(mu[1])) {
+    double complex t = mu[0];
+    mu[0] = mu[1];
+    mu[1] = t;
+  }
+  double complex c[2][2];
+  for (int k = 0; k < 2; k++) {
+    double complex u0 = X[0][1], u1 = mu[k] - X[0][0];
+    double complex w0 = mu[k] - X[1][1], w1 = X[1][0];
+    if (cabs(u0) + cabs(u1) >= cabs(w0) + cabs(w1)) {
+      c[k][0] = u0;
+      c[k][1] = u1;
+    } else {
+      c[k][0] = w0;
+      c[k][1] = w1;
+    }
+  }
+  for (size_t i = 0; i < ctx->n; i++) {
+    double complex a = p0[i], b = p1[i];
+    p0[i] = c[0][0] * a + c[0][1] * b; /* backward-most: the lower frequency */
+    p1[i] = c[1][0] * a + c[1][1] * b;
+  }
+}
+
+static void fill_mode_numbers(gr_mode_t *m, double complex lambda) {
+  m->lambda = lambda;
+  m->wn_rad_s = cabs(lambda);
+  m->wd_rad_s = fabs(cimag(lambda));
+  m->f_hz = m->wn_rad_s / GR_TWO_PI;
+  m->zeta = m->wn_rad_s > 0.0 ? -creal(lambda) / m->wn_rad_s : 0.0;
+  if (fabs(m->zeta) >= 1.0)
+    m->log_dec = copysign(INFINITY, m->zeta); /* overdamped, or a statically unstable real root */
+  else
+    m->log_dec = GR_TWO_PI * m->zeta / sqrt(1.0 - m->zeta * m->zeta);
+}
+
+/* Eigenvalues by Hessenberg QR, eigenvectors of the lowest non-rigid ones only by inverse
+ * iteration. Returns 1 (not an error) when inverse iteration fails, so the caller falls back. */
+static int partial_eigen(gr__modal_ctx_t *ctx, double speed, size_t n_low, cand_t *cand, size_t *first,
+                         size_t *count, gr_error_t *err, gr_status *st) {
+  size_t ns = ctx->ns;
+  lapack_int lns = (lapack_int)ns, ilo = 1, ihi = lns, info;
+  *st = GR_OK;
+  build_state(ctx, speed);
+  info = LAPACKE_dgebal_work(LAPACK_COL_MAJOR, 'B', lns, ctx->A, lns, &ilo, &ihi, ctx->scale);
+  if (info == 0)
+    info = LAPACKE_dgehrd_work(LAPACK_COL_MAJOR, lns, ilo, ihi, ctx->A, lns, ctx->tau, ctx->work, ctx->lwork);
+  if (info != 0) {
+    *st = gr_error_add(err, GR_E_NUMERIC, "modal: Hessenberg reduction failed at %.6g rpm (LAPACK info %d)",
+                       rpm(speed), (int)info);
+    return 0;
+  }
+  for (size_t j = 0; j < ns; j++) {
+    for (size_t i = 0; i < ns; i++)
+      ctx->H[i + j * ns] = i <= j + 1 ? ctx->A[i + j * ns] : 0.0;
+  }
+  memcpy(ctx->T, ctx->H, ns * ns * sizeof(double));
+  info = LAPACKE_dhseqr_work(LAPACK_COL_MAJOR, 'E', 'N', lns, ilo, ihi, ctx->T, lns, ctx->wr, ctx->wi, NULL,
+                             1, ctx->work, ctx->lwork);
+  if (info != 0) {
+    *st = gr_error_add(err, GR_E_NUMERIC, "modal: QR iteration failed at %.6g rpm (LAPACK dhseqr info %d)",
+                       rpm(speed), (int)info);
+    return 0;
+  }
+  size_t m_all;
+  size_t k0 = gather(ctx, cand, &m_all);
+  /* The n_low lowest, a margin of GR_EXTRA_MODES more, and every mode up to GR_WN_RATIO times the
+   * n_low-th: a tracked mode that modes from above overtake between two speeds (falling backward
+   * branches) stays among the candidates. */
+  size_t k1 = k0 + n_low < m_all ? k0 + n_low : m_all;
+  double wn_limit = k1 > k0 ? GR_WN_RATIO * cand[k1 - 1].wn : 0.0;
+  while (k1 < m_all && (k1 - k0 < n_low + GR_EXTRA_MODES || cand[k1].wn <= wn_limit))
+    k1++;
+  memset(ctx->select, 0, ns * sizeof *ctx->select);
+  for (size_t k = k0; k < k1; k++)
+    ctx->select[cand[k].j] = 1;
+  /* dhsein fills columns in eigenvalue order, one per real and two per complex eigenvalue. */
+  size_t *col_of = ctx->order, cols = 0;
+  for (size_t j = 0; j < ns; j++) {
+    if (ctx->select[j]) {
+      col_of[j] = cols;
+      cols += ctx->wi[j] > 0.0 ? 2 : 1;
+    }
+  }
+  if (cols > 0) {
+    memcpy(ctx->wr_copy, ctx->wr, ns * sizeof(double)); /* dhsein perturbs close eigenvalues */
+    lapack_int m_out = 0;
+    info = LAPACKE_dhsein_work(LAPACK_COL_MAJOR, 'R', 'N', 'N', ctx->select, lns, ctx->H, lns, ctx->wr_copy,
+                               ctx->wi, NULL, 1, ctx->vr, lns, (lapack_int)cols, &m_out, ctx->work,
+                               ctx->ifail, ctx->ifail);
+    if (info != 0 || (size_t)m_out != cols)
+      return 1;
+    info = LAPACKE_dormhr_work(LAPACK_COL_MAJOR, 'L', 'N', lns, (lapack_int)cols, ilo, ihi, ctx->A, lns,
+                               ctx->tau, ctx->vr, lns, ctx->work, ctx->lwork);
+    if (info == 0)
+      info = LAPACKE_dgebak_work(LAPACK_COL_MAJOR, 'B', 'R', lns, ilo, ihi, ctx->scale, (lapack_int)cols,
+                                 ctx->vr, lns);
+    if (info != 0)
+      return 1;
+  }
+  for (size_t k = k0; k < k1; k++)
+    cand[k].col = col_of[cand[k].j];
+  *first = k0;
+  *count = k1 - k0;
+  return 0;
+}
+
+static gr_status full_eigen(gr__modal_ctx_t *ctx, double speed, cand_t *cand, size_t *first, size_t *count,
+                            gr_error_t *err) {
+  lapack_int lns = (lapack_int)ctx->ns;
+  build_state(ctx, speed);
+  lapack_int info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'V', lns, ctx->A, lns, ctx->wr, ctx->wi, NULL,
+                                       1, ctx->vr, lns, ctx->work, ctx->lwork);
+  if (info != 0)
+    return gr_error_add(err, GR_E_NUMERIC,
+                        "modal: eigenvalue solve failed at %.6g rpm (LAPACK dgeev info %d)", rpm(speed),
+                        (int)info);
+  size_t m_all;
+  size_t k0 = gather(ctx, cand, &m_all);
+  *first = k0;
+  *count = m_all - k0;
+  return GR_OK;
+}
+
+gr_status gr__modal_ctx_solve(gr__modal_ctx_t *ctx, double speed, size_t n_low, gr_modes_t *out,
+                              gr_error_t *err) {
+  memset(out, 0, sizeof *out);
+  if (!isfinite(speed))
+    return gr_error_add(err, GR_E_INPUT, "modal: speed %g rad/s is not finite", speed);
+  size_t n = ctx->n, ns = ctx->ns;
+  cand_t *cand = gr_calloc(ns, sizeof *cand, err);
+  if (!cand)
+    return GR_E_NOMEM;
+  size_t first = 0, count = 0;
+  gr_status st = GR_OK;
+  if (n_low == 0 || partial_eigen(ctx, speed, n_low, cand, &first, &count, err, &st) != 0) {
+    if (st == GR_OK)
+      st = full_eigen(ctx, speed, cand, &first, &count, err);
+  }
+  if (st != GR_OK) {
+    free(cand);
+    return st;
+  }
+  size_t n_modes = ctx->n_rb + count;
+  out->speed = speed;
+  out->n_dof = n;
+  out->n_modes = n_modes;
+  out->modes = gr_calloc(n_modes, sizeof *out->modes, err);
+  out->shapes = gr_calloc(n * n_modes, sizeof *out->shapes, err);
+  if (!out->modes || !out->shapes) {
+    free(cand);
+    gr_modes_free(out);
+    return GR_E_NOMEM;
+  }
+  for (size_t r = 0; r < ctx->n_rb; r++) {
+    double complex *phi = out->shapes + r * n;
+    for (size_t i = 0; i < n; i++)
+      phi[i] = ctx->rigid[i + r * n];
+  }
+  for (size_t k = 0; k < count; k++) {
+    const cand_t *c = &cand[first + k];
+    double complex *phi = out->shapes + (ctx->n_rb + k) * n;
+    const double *re = ctx->vr + c->col * ns, *im = c->complex_ ? re + ns : NULL;
+    for (size_t i = 0; i < n; i++)
+      phi[i] = im ? CMPLX(re[i], im[i]) : re[i];
+  }
+  for (size_t k = 0; k + 1 < count; k++) {
+    const cand_t *a = &cand[first + k], *b = &cand[first + k + 1];
+    if (a->complex_ && b->complex_ && cabs(a->lambda - b->lambda) <= GR_DEGENERATE_TOL * a->wn) {
+      split_degenerate_pair(ctx, out->shapes + (ctx->n_rb + k) * n, out->shapes + (ctx->n_rb + k + 1) * n);
+      k++;
+    }
+  }
+  for (size_t k = 0; k < n_modes; k++) {
+    gr_mode_t *m = &out->modes[k];
+    double complex *phi = out->shapes + k * n;
+    normalise(phi, n);
+    m->index = k + 1;
+    energy_shares(ctx, phi, m);
+    if (k < ctx->n_rb) {
+      fill_mode_numbers(m, 0.0);
+      m->rigid = true;
+      m->kind = GR_KIND_RIGID;
+      m->whirl = GR_WHIRL_NONE;
+      m->log_dec = 0.0;
+    } else {
+      fill_mode_numbers(m, cand[first + k - ctx->n_rb].lambda);
+      m->whirl = classify_whirl(ctx, phi, m->share_lateral);
+    }
+  }
+  free(cand);
+  return GR_OK;
+}
+
+gr_status gr_modal_solve(const gr_model_t *model, double speed, gr_modes_t *out, gr_error_t *err) {
+  if (!out)
+    return gr_error_add(err, GR_E_INPUT, "modal: no output given");
+  memset(out, 0, sizeof *out);
+  gr__modal_ctx_t ctx;
+  gr_status st = gr__modal_ctx_init(&ctx, model, err);
+  if (st != GR_OK)
+    return st;
+  st = gr__modal_ctx_solve(&ctx, speed, 0, out, err);
+  gr__modal_ctx_free(&ctx);
+  return st;
+}
+
+void gr_modes_free(gr_modes_t *modes) {
+  if (!modes)
+    return;
+  free(modes->modes);
+  free(modes->shapes);
+  memset(modes, 0, sizeof *modes);
+}
+
+double gr_mac(const double complex *a, const double complex *b, size_t n) {
+  double complex ab = 0.0;
+  double aa = 0.0, bb = 0.0;
+  for (size_t i = 0; i < n; i++) {
+    ab += conj(a[i]) * b[i];
+    aa += creal(a[i]) * creal(a[i]) + cimag(a[i]) * cimag(a[i]);
+    bb += creal(b[i]) * creal(b[i]) + cimag(b[i]) * cimag(b[i]);
+  }
+  if (!(aa > 0.0) || !(bb > 0.0))
+    return 0.0;
+  double num = creal(ab) * creal(ab) + cimag(ab) * cimag(ab);
+  return num / (aa * bb);
+}

@@ -1,0 +1,443 @@
+/* Global assembly: node placement, DOF map, M, K, C, G, mesh links and static load vectors. */
+#include "model_internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Positions closer than this are one node (0.1 um: far below any meaningful element length). */
+static const double POSITION_TOL = 1e-7;
+
+static int cmp_double(const void *a, const void *b) {
+  const double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+typedef struct {
+  double *v;
+  size_t n, cap;
+} dlist_t;
+
+static int dlist_push(dlist_t *l, double x) {
+  if (l->n == l->cap) {
+    size_t cap = l->cap ? 2 * l->cap : 32;
+    double *v = realloc(l->v, cap * sizeof *v);
+    if (!v)
+      return -1;
+    l->v = v;
+    l->cap = cap;
+  }
+  l->v[l->n++] = x;
+  return 0;
+}
+
+static void dlist_sort_unique(dlist_t *l) {
+  qsort(l->v, l->n, sizeof *l->v, cmp_double);
+  size_t k = 0;
+  for (size_t i = 0; i < l->n; ++i)
+    if (k == 0 || l->v[i] - l->v[k - 1] > POSITION_TOL)
+      l->v[k++] = l->v[i];
+  l->n = k;
+}
+
+/* Positions where something attaches to a shaft: these must be nodes. */
+static int component_positions(const gr_system_t *sys, size_t shaft, dlist_t *out) {
+  int rc = 0;
+  for (size_t i = 0; i < sys->n_gears; ++i)
+    if (sys->gears[i].shaft == shaft)
+      rc |= dlist_push(out, sys->gears[i].position);
+  for (size_t i = 0; i < sys->n_disks; ++i)
+    if (sys->disks[i].shaft == shaft)
+      rc |= dlist_push(out, sys->disks[i].position);
+  for (size_t i = 0; i < sys->n_bearings; ++i)
+    if (sys->bearings[i].shaft == shaft)
+      rc |= dlist_push(out, sys->bearings[i].position);
+  if (sys->drive.shaft == shaft)
+    rc |= dlist_push(out, sys->drive.position);
+  if (sys->load.shaft == shaft)
+    rc |= dlist_push(out, sys->load.position);
+  return rc;
+}
+
+gr_status gr__shaft_mesh(const gr_system_t *sys, size_t shaft, double **pos, size_t *n, gr_error_t *err) {
+  const gr_shaft_t *sh = &sys->shafts[shaft];
+  dlist_t comps = {0}, all = {0};
+  gr_status st = GR_OK;
+  if (component_positions(sys, shaft, &comps)) {
+    st = gr_error_add(err, GR_E_NOMEM, "out of memory meshing shaft '%s'", sh->name);
+    goto done;
+  }
+  double start = 0;
+  for (size_t s = 0; s < sh->n_segments; ++s) {
+    const gr_segment_t *seg = &sh->segments[s];
+    const double end = start + seg->length;
+    dlist_t pts = {0};
+    int rc = dlist_push(&pts, start) | dlist_push(&pts, end);
+    for (size_t i = 0; i < comps.n; ++i)
+      if (comps.v[i] > start + POSITION_TOL && comps.v[i] < end - POSITION_TOL)
+        rc |= dlist_push(&pts, comps.v[i]);
+    if (seg->elements > 0)
+      for (size_t k = 1; k < seg->elements; ++k)
+        rc |= dlist_push(&pts, start + seg->length * (double)k / (double)seg->elements);
+    dlist_sort_unique(&pts);
+    if (seg->elements == 0) {
+      const double target = sh->element_length > 0 ? sh->element_length : 0.025;
+      const size_t coarse = pts.n;
+      for (size_t i = 0; i + 1 < coarse; ++i) {
+        const double a = pts.v[i], b = pts.v[i + 1];
+        const size_t m = (size_t)ceil((b - a) / target - 1e-9);
+        for (size_t k = 1; k < m; ++k)
+          rc |= dlist_push(&pts, a + (b - a) * (double)k / (double)m);
+      }
+      dlist_sort_unique(&pts);
+    }
+    for (size_t i = 0; i < pts.n; ++i)
+      rc |= dlist_push(&all, pts.v[i]);
+    free(pts.v);
+    if (rc) {
+      st = gr_error_add(err, GR_E_NOMEM, "out of memory meshing shaft '%s'", sh->name);
+      goto done;
+    }
+    start = end;
+  }
+  dlist_sort_unique(&all);
+  *pos = all.v;
+  *n = all.n;
+  all.v = NULL;
+done:
+  free(comps.v);
+  free(all.v);
+  return st;
+}
+
+size_t gr__nearest(const double *pos, size_t n, double position) {
+  size_t best = 0;
+  for (size_t i = 1; i < n; ++i)
+    if (fabs(pos[i] - position) < fabs(pos[best] - position))
+      best = i;
+  return best;
+}
+
+static const gr_segment_t *segment_at(const gr_shaft_t *sh, double z) {
+  double start = 0;
+  for (size_t s = 0; s < sh->n_segments; ++s) {
+    if (z <= start + sh->segments[s].length || s + 1 == sh->n_segments)
+      return &sh->segments[s];
+    start += sh->segments[s].length;
+  }
+  return &sh->segments[sh->n_segments - 1];
+}
+
+void gr__add_shaft_elements(const gr_system_t *sys, size_t shaft, const double *pos, size_t n, size_t first,
+                            double *M, double *K, double *G, size_t ld) {
+  const gr_shaft_t *sh = &sys->shafts[shaft];
+  double Me[144], Ke[144], Ge[144];
+  for (size_t e = 0; e + 1 < n; ++e) {
+    const gr_segment_t *seg = segment_at(sh, 0.5 * (pos[e] + pos[e + 1]));
+    const gr_material_t *mat = &sys->materials[seg->material];
+    const gr_beam_props_t props = {
+        .length = pos[e + 1] - pos[e],
+        .outer_diameter = seg->outer_diameter,
+        .inner_diameter = seg->inner_diameter,
+        .youngs_modulus = mat->youngs_modulus,
+        .shear_modulus = mat->shear_modulus,
+        .density = mat->density,
+        .timoshenko = sys->options.beam == GR_BEAM_TIMOSHENKO,
+        .rotary_inertia = sys->options.rotary_inertia,
+    };
+    gr_beam_element(&props, M ? Me : NULL, K ? Ke : NULL, G ? Ge : NULL);
+    const size_t base = GR_DOF_PER_NODE * (first + e);
+    for (size_t j = 0; j < 12; ++j)
+      for (size_t i = 0; i < 12; ++i) {
+        const size_t at = (base + i) + ld * (base + j);
+        if (M)
+          M[at] += Me[i + 12 * j];
+        if (K)
+          K[at] += Ke[i + 12 * j];
+        if (G)
+          G[at] += Ge[i + 12 * j];
+      }
+  }
+}
+
+void gr__add_bearing(const gr_bearing_t *b, size_t node, double *K, double *C, size_t ld) {
+  const size_t x = gr_dof_index(node, GR_DIR_X), y = gr_dof_index(node, GR_DIR_Y);
+  const size_t z = gr_dof_index(node, GR_DIR_Z), rx = gr_dof_index(node, GR_DIR_RX);
+  const size_t ry = gr_dof_index(node, GR_DIR_RY), rz = gr_dof_index(node, GR_DIR_RZ);
+  if (K) {
+    /* Force on the shaft: f_x = -(kxx x + kxy y), f_y = -(kyx x + kyy y). */
+    K[x + ld * x] += b->kxx;
+    K[x + ld * y] += b->kxy;
+    K[y + ld * x] += b->kyx;
+    K[y + ld * y] += b->kyy;
+    K[z + ld * z] += b->kzz;
+    K[rx + ld * rx] += b->ktilt;
+    K[ry + ld * ry] += b->ktilt;
+    K[rz + ld * rz] += b->ktorsion;
+  }
+  if (C) {
+    C[x + ld * x] += b->cxx;
+    C[x + ld * y] += b->cxy;
+    C[y + ld * x] += b->cyx;
+    C[y + ld * y] += b->cyy;
+    C[z + ld * z] += b->czz;
+    C[rx + ld * rx] += b->ctilt;
+    C[ry + ld * ry] += b->ctilt;
+    C[rz + ld * rz] += b->ctorsion;
+  }
+}
+
+/* Spin of every shaft relative to the driver, propagated through the meshes: an external mesh
+ * reverses the sense and scales by z_driver / z_driven. */
+static gr_status spin_ratios(const gr_system_t *sys, double *ratio, gr_error_t *err) {
+  bool *known = calloc(sys->n_shafts, sizeof *known);
+  if (!known)
+    return gr_error_add(err, GR_E_NOMEM, "out of memory");
+  known[sys->driver_shaft] = true;
+  ratio[sys->driver_shaft] = 1.0;
+  gr_status st = GR_OK;
+  for (bool changed = true; changed && st == GR_OK;) {
+    changed = false;
+    for (size_t m = 0; m < sys->n_meshes; ++m) {
+      const gr_gear_t *g1 = &sys->gears[sys->meshes[m].gear1], *g2 = &sys->gears[sys->meshes[m].gear2];
+      const double r12 = -(double)g1->teeth / (double)g2->teeth;
+      if (known[g1->shaft] && !known[g2->shaft]) {
+        ratio[g2->shaft] = ratio[g1->shaft] * r12;
+        known[g2->shaft] = changed = true;
+      } else if (known[g2->shaft] && !known[g1->shaft]) {
+        ratio[g1->shaft] = ratio[g2->shaft] / r12;
+        known[g1->shaft] = changed = true;
+      } else if (known[g1->shaft] && known[g2->shaft] &&
+                 fabs(ratio[g2->shaft] - ratio[g1->shaft] * r12) > 1e-9 * fabs(ratio[g2->shaft])) {
+        st = gr_error_add(
+            err, GR_E_INPUT,
+            "%s:%d:%d: error: meshes.%s: the gear train is kinematically inconsistent: shaft '%s' "
+            "would spin at both %.6g and %.6g times the driver speed",
+            sys->meshes[m].src.file, sys->meshes[m].src.line, sys->meshes[m].src.column, sys->meshes[m].name,
+            sys->shafts[g2->shaft].name, ratio[g2->shaft], ratio[g1->shaft] * r12);
+      }
+    }
+  }
+  for (size_t s = 0; s < sys->n_shafts && st == GR_OK; ++s)
+    if (!known[s])
+      st = gr_error_add(
+          err, GR_E_INPUT,
+          "%s:%d:%d: error: shafts.%s: not connected to the driver shaft '%s' by any mesh, so its "
+          "speed is unknown (join it with a mesh, or model it as a separate study)",
+          sys->shafts[s].src.file, sys->shafts[s].src.line, sys->shafts[s].src.column, sys->shafts[s].name,
+          sys->shafts[sys->driver_shaft].name);
+  free(known);
+  return st;
+}
+
+static void add_rigid_body(gr_model_t *m, size_t node, double mass, double ip, double id, double spin) {
+  const size_t n = m->n_dof;
+  for (int d = GR_DIR_X; d <= GR_DIR_Z; ++d) {
+    const size_t i = gr_dof_index(node, (gr_dir)d);
+    m->M[i + n * i] += mass;
+  }
+  const size_t rx = gr_dof_index(node, GR_DIR_RX), ry = gr_dof_index(node, GR_DIR_RY);
+  const size_t rz = gr_dof_index(node, GR_DIR_RZ);
+  m->M[rx + n * rx] += id;
+  m->M[ry + n * ry] += id;
+  m->M[rz + n * rz] += ip;
+  /* Id rx'' + Ip W ry' = Mx ; Id ry'' - Ip W rx' = My  (spin W about +z). */
+  m->G[rx + n * ry] += ip * spin;
+  m->G[ry + n * rx] -= ip * spin;
+}
+
+size_t gr_model_node_at(const gr_model_t *model, size_t shaft, double position) {
+  const size_t first = model->shaft_first_node[shaft];
+  size_t best = first;
+  for (size_t i = first; i < first + model->shaft_node_count[shaft]; ++i)
+    if (fabs(model->nodes[i].position - position) < fabs(model->nodes[best].position - position))
+      best = i;
+  return best;
+}
+
+const char *gr_dir_name(gr_dir dir) {
+  static const char *names[] = {"x", "y", "z", "rx", "ry", "rz"};
+  return (dir >= GR_DIR_X && dir <= GR_DIR_RZ) ? names[dir] : "?";
+}
+
+void gr_model_dof_label(const gr_model_t *model, const gr_system_t *sys, size_t dof, char *buf, size_t len) {
+  const gr_dof_t *d = &model->dofs[dof];
+  const gr_node_t *nd = &model->nodes[d->node];
+  snprintf(buf, len, "%s@%.1fmm:%s", sys->shafts[nd->shaft].name, nd->position * 1e3, gr_dir_name(d->dir));
+}
+
+static gr_status allocate(gr_model_t *m, size_t n_nodes, const gr_system_t *sys, gr_error_t *err) {
+  m->n_nodes = n_nodes;
+  m->n_dof = GR_DOF_PER_NODE * n_nodes;
+  const size_t nn = m->n_dof * m->n_dof;
+  m->nodes = gr_calloc(n_nodes, sizeof *m->nodes, err);
+  m->dofs = gr_calloc(m->n_dof, sizeof *m->dofs, err);
+  m->M = gr_calloc(nn, sizeof(double), err);
+  m->K = gr_calloc(nn, sizeof(double), err);
+  m->C = gr_calloc(nn, sizeof(double), err);
+  m->G = gr_calloc(nn, sizeof(double), err);
+  m->n_shafts = sys->n_shafts;
+  m->shaft_first_node = gr_calloc(sys->n_shafts, sizeof(size_t), err);
+  m->shaft_node_count = gr_calloc(sys->n_shafts, sizeof(size_t), err);
+  m->spin_ratio = gr_calloc(sys->n_shafts, sizeof(double), err);
+  m->gear_node = gr_calloc(sys->n_gears, sizeof(size_t), err);
+  m->disk_node = gr_calloc(sys->n_disks, sizeof(size_t), err);
+  m->bearing_node = gr_calloc(sys->n_bearings, sizeof(size_t), err);
+  m->n_meshes = sys->n_meshes;
+  m->meshes = gr_calloc(sys->n_meshes, sizeof *m->meshes, err);
+  m->f_gravity = gr_calloc(m->n_dof, sizeof(double), err);
+  m->f_torque = gr_calloc(m->n_dof, sizeof(double), err);
+  if (!m->nodes || !m->dofs || !m->M || !m->K || !m->C || !m->G || !m->shaft_first_node ||
+      !m->shaft_node_count || !m->spin_ratio || !m->gear_node || !m->disk_node || !m->bearing_node ||
+      !m->meshes || !m->f_gravity || !m->f_torque)
+    return GR_E_NOMEM;
+  return GR_OK;
+}
+
+static void add_mesh(gr_model_t *m, const gr_system_t *sys, size_t k) {
+  const gr_mesh_t *mesh = &sys->meshes[k];
+  const gr_gear_t *g1 = &sys->gears[mesh->gear1], *g2 = &sys->gears[mesh->gear2];
+  gr_mesh_link_t *link = &m->meshes[k];
+  gr_mesh_kinematics(g1, g2, mesh->position_angle, m->spin_ratio[g1->shaft], link);
+  for (int d = 0; d < 6; ++d) {
+    link->dof[d] = gr_dof_index(m->gear_node[mesh->gear1], (gr_dir)d);
+    link->dof[6 + d] = gr_dof_index(m->gear_node[mesh->gear2], (gr_dir)d);
+  }
+  link->stiffness = mesh->stiffness;
+  link->damping = mesh->damping;
+  link->order = g1->teeth * fabs(m->spin_ratio[g1->shaft]);
+  const size_t n = m->n_dof;
+  for (int a = 0; a < 12; ++a)
+    for (int b = 0; b < 12; ++b) {
+      const size_t at = link->dof[a] + n * link->dof[b];
+      m->K[at] += link->stiffness * link->v[a] * link->v[b];
+      m->C[at] += link->damping * link->v[a] * link->v[b];
+    }
+}
+
+/* Drive torque along the driver's spin; the load opposes its shaft's spin and, unless the study
+ * gives it, balances the drive through the speed ratio (power in = power out). */
+static void add_torques(gr_model_t *m, const gr_system_t *sys) {
+  if (sys->drive.torque == 0 && !sys->load.given)
+    return;
+  const double s_drive = m->spin_ratio[sys->drive.shaft];
+  const size_t nd = gr_model_node_at(m, sys->drive.shaft, sys->drive.position);
+  m->f_torque[gr_dof_index(nd, GR_DIR_RZ)] += (s_drive >= 0 ? 1 : -1) * sys->drive.torque;
+  const double s_load = m->spin_ratio[sys->load.shaft];
+  const double t_load = sys->load.given ? sys->load.torque : sys->drive.torque * fabs(s_drive) / fabs(s_load);
+  const size_t nl = gr_model_node_at(m, sys->load.shaft, sys->load.position);
+  m->f_torque[gr_dof_index(nl, GR_DIR_RZ)] -= (s_load >= 0 ? 1 : -1) * t_load;
+}
+
+gr_status gr_model_build(const gr_system_t *sys, gr_model_t *m, gr_error_t *err) {
+  memset(m, 0, sizeof *m);
+  if (sys->n_shafts == 0)
+    return gr_error_add(err, GR_E_INPUT, "%s: error: the system has no shafts", sys->source_file);
+  double **pos = calloc(sys->n_shafts, sizeof *pos);
+  size_t *count = calloc(sys->n_shafts, sizeof *count);
+  gr_status st = (pos && count) ? GR_OK : gr_error_add(err, GR_E_NOMEM, "out of memory");
+  size_t n_nodes = 0;
+  for (size_t s = 0; s < sys->n_shafts && st == GR_OK; ++s) {
+    st = gr__shaft_mesh(sys, s, &pos[s], &count[s], err);
+    n_nodes += count[s];
+  }
+  if (st == GR_OK)
+    st = allocate(m, n_nodes, sys, err);
+  if (st == GR_OK)
+    st = spin_ratios(sys, m->spin_ratio, err);
+  if (st != GR_OK)
+    goto done;
+  m->driver_shaft = sys->driver_shaft;
+
+  size_t node = 0;
+  for (size_t s = 0; s < sys->n_shafts; ++s) {
+    m->shaft_first_node[s] = node;
+    m->shaft_node_count[s] = count[s];
+    for (size_t i = 0; i < count[s]; ++i, ++node) {
+      m->nodes[node] = (gr_node_t){.shaft = s, .node = node, .local = i, .position = pos[s][i]};
+      for (int d = 0; d < GR_DOF_PER_NODE; ++d)
+        m->dofs[gr_dof_index(node, (gr_dir)d)] = (gr_dof_t){.node = node, .dir = (gr_dir)d};
+    }
+  }
+
+  const size_t n = m->n_dof;
+  double *Gs = calloc(n * n, sizeof *Gs); /* one shaft's gyroscopic part before scaling */
+  if (!Gs) {
+    st = gr_error_add(err, GR_E_NOMEM, "out of memory");
+    goto done;
+  }
+  for (size_t s = 0; s < sys->n_shafts; ++s) {
+    memset(Gs, 0, n * n * sizeof *Gs);
+    gr__add_shaft_elements(sys, s, pos[s], count[s], m->shaft_first_node[s], m->M, m->K, Gs, n);
+    if (sys->options.gyroscopic)
+      for (size_t i = 0; i < n * n; ++i)
+        m->G[i] += m->spin_ratio[s] * Gs[i];
+  }
+  free(Gs);
+
+  const double gyro = sys->options.gyroscopic ? 1.0 : 0.0;
+  for (size_t i = 0; i < sys->n_gears; ++i) {
+    const gr_gear_t *g = &sys->gears[i];
+    m->gear_node[i] = gr_model_node_at(m, g->shaft, g->position);
+    add_rigid_body(m, m->gear_node[i], g->mass, g->polar_inertia, g->diametral_inertia,
+                   gyro * m->spin_ratio[g->shaft]);
+  }
+  for (size_t i = 0; i < sys->n_disks; ++i) {
+    const gr_disk_t *d = &sys->disks[i];
+    m->disk_node[i] = gr_model_node_at(m, d->shaft, d->position);
+    add_rigid_body(m, m->disk_node[i], d->mass, d->polar_inertia, d->diametral_inertia,
+                   gyro * m->spin_ratio[d->shaft]);
+  }
+  for (size_t i = 0; i < sys->n_bearings; ++i) {
+    const gr_bearing_t *b = &sys->bearings[i];
+    m->bearing_node[i] = gr_model_node_at(m, b->shaft, b->position);
+    gr__add_bearing(b, m->bearing_node[i], m->K, m->C, n);
+  }
+  for (size_t k = 0; k < sys->n_meshes; ++k)
+    add_mesh(m, sys, k);
+
+  /* Rayleigh damping on the assembled M and K, added to the discrete dampers already in C. */
+  for (size_t i = 0; i < n * n; ++i)
+    m->C[i] += sys->options.rayleigh_alpha * m->M[i] + sys->options.rayleigh_beta * m->K[i];
+
+  /* Gravity: the consistent load of a uniform acceleration is M times that rigid translation. */
+  for (size_t j = 0; j < n; ++j) {
+    const gr_dir d = m->dofs[j].dir;
+    if (d > GR_DIR_Z || sys->options.gravity[d] == 0)
+      continue;
+    for (size_t i = 0; i < n; ++i)
+      m->f_gravity[i] += m->M[i + n * j] * sys->options.gravity[d];
+  }
+  add_torques(m, sys);
+
+done:
+  for (size_t s = 0; pos && s < sys->n_shafts; ++s)
+    free(pos[s]);
+  free(pos);
+  free(count);
+  if (st != GR_OK)
+    gr_model_free(m);
+  return st;
+}
+
+void gr_model_free(gr_model_t *m) {
+  if (!m)
+    return;
+  free(m->nodes);
+  free(m->dofs);
+  free(m->M);
+  free(m->K);
+  free(m->C);
+  free(m->G);
+  free(m->shaft_first_node);
+  free(m->shaft_node_count);
+  free(m->spin_ratio);
+  free(m->gear_node);
+  free(m->disk_node);
+  free(m->bearing_node);
+  free(m->meshes);
+  free(m->f_gravity);
+  free(m->f_torque);
+  memset(m, 0, sizeof *m);
+}

@@ -1,0 +1,153 @@
+/* The command-line front end as a user meets it: help, usage errors, JSON shapes, exit codes. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+#include <jansson.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+
+typedef struct {
+  int status;
+  char *out;
+} run_t;
+
+/* Runs the CLI with arguments (a shell fragment), capturing stdout; stderr is discarded. */
+static run_t run(const char *args) {
+  char cmd[4096];
+  snprintf(cmd, sizeof cmd, "'%s' %s 2>/dev/null", GR_CLI_PATH, args);
+  FILE *p = popen(cmd, "r");
+  assert_non_null(p);
+  size_t cap = 1 << 16, len = 0;
+  char *buf = malloc(cap);
+  size_t got;
+  while ((got = fread(buf + len, 1, cap - len - 1, p)) > 0) {
+    len += got;
+    if (cap - len < 1024)
+      buf = realloc(buf, cap *= 2);
+  }
+  buf[len] = '\0';
+  int st = pclose(p);
+  return (run_t){.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1, .out = buf};
+}
+
+#define EXAMPLE(name) "'" GR_SOURCE_DIR "/examples/" name "'"
+
+static void test_help(void **state) {
+  (void)state;
+  run_t r = run("--help");
+  assert_int_equal(r.status, 0);
+  assert_non_null(strstr(r.out, "modes"));
+  assert_non_null(strstr(r.out, "campbell"));
+  assert_non_null(strstr(r.out, "check"));
+  free(r.out);
+  r = run("modes --help");
+  assert_int_equal(r.status, 0);
+  assert_non_null(strstr(r.out, "--speed"));
+  free(r.out);
+}
+
+static void test_usage_errors(void **state) {
+  (void)state;
+  const char *bad[] = {"frobnicate",
+                       "modes",
+                       "modes " EXAMPLE("seed-baseline.yaml") " --count 0",
+                       "modes " EXAMPLE("seed-baseline.yaml") " --speed fast",
+                       "modes " EXAMPLE("seed-baseline.yaml") " --speed '3000 mm'",
+                       "campbell " EXAMPLE("seed-baseline.yaml") " --from 3000 --to 1000",
+                       "campbell " EXAMPLE("seed-baseline.yaml") " --from 0",
+                       "modes /nonexistent/study.yaml"};
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
+    run_t r = run(bad[i]);
+    if (r.status != 2)
+      print_error("'%s' exited %d\n", bad[i], r.status);
+    assert_true(r.status == 2 || (i == 7 && r.status == 4));
+    assert_string_equal(r.out, "");
+    free(r.out);
+  }
+}
+
+static void test_modes_json(void **state) {
+  (void)state;
+  run_t r = run("modes " EXAMPLE("seed-baseline.yaml") " --speed 3000 --count 6 --json");
+  assert_int_equal(r.status, 0);
+  json_error_t e;
+  json_t *root = json_loads(r.out, 0, &e);
+  assert_non_null(root);
+  assert_true(fabs(json_real_value(json_object_get(root, "speed_rpm")) - 3000) < 1e-9);
+  json_t *modes = json_object_get(root, "modes");
+  assert_true(json_is_array(modes));
+  size_t flexible = 0;
+  double last = -1;
+  size_t i;
+  json_t *m;
+  json_array_foreach(modes, i, m) {
+    const char *keys[] = {"index", "f_hz", "wn_rad_s", "wd_rad_s", "zeta", "whirl", "kind", "rigid"};
+    for (size_t k = 0; k < sizeof keys / sizeof keys[0]; ++k)
+      assert_non_null(json_object_get(m, keys[k]));
+    const double f = json_number_value(json_object_get(m, "f_hz"));
+    assert_true(f >= last); /* sorted by natural frequency */
+    last = f;
+    if (!json_is_true(json_object_get(m, "rigid")))
+      ++flexible;
+  }
+  assert_int_equal(flexible, 6);
+  /* The paper's drivetrain has one free rotation: exactly one rigid-body mode, listed first. */
+  assert_true(json_is_true(json_object_get(json_array_get(modes, 0), "rigid")));
+  assert_false(json_is_true(json_object_get(json_array_get(modes, 1), "rigid")));
+  json_decref(root);
+  free(r.out);
+}
+
+static void test_campbell_json(void **state) {
+  (void)state;
+  run_t r = run("campbell " EXAMPLE("seed-baseline.yaml") " --from 0 --to 8000 --step 200 --count 6 --json");
+  assert_int_equal(r.status, 0);
+  json_error_t e;
+  json_t *root = json_loads(r.out, 0, &e);
+  assert_non_null(root);
+  assert_int_equal(json_array_size(json_object_get(root, "speeds_rpm")), 41);
+  assert_int_equal(json_array_size(json_object_get(root, "tracks")), 6);
+  json_t *crit = json_object_get(root, "critical_speeds");
+  assert_true(json_is_array(crit));
+  size_t i;
+  json_t *c;
+  json_array_foreach(crit, i, c) {
+    const double rpm = json_number_value(json_object_get(c, "speed_rpm"));
+    assert_true(rpm >= 0 && rpm <= 8000);
+    /* At a crossing the mode frequency equals the excitation: order x speed. */
+    const double order = json_number_value(json_object_get(c, "order"));
+    const double f = json_number_value(json_object_get(c, "f_hz"));
+    assert_true(fabs(f - order * rpm / 60.0) < 0.02 * f + 1e-9);
+  }
+  json_decref(root);
+  free(r.out);
+}
+
+static void test_check_examples(void **state) {
+  (void)state;
+  const char *ex[] = {"seed-baseline.yaml", "seed-flexible-shaft.yaml", "friswell-5.9.1.yaml",
+                      "getting-started.yaml"};
+  for (size_t i = 0; i < 4; ++i) {
+    char args[1024];
+    snprintf(args, sizeof args, "check '%s/examples/%s'", GR_SOURCE_DIR, ex[i]);
+    run_t r = run(args);
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, ": ok"));
+    free(r.out);
+  }
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_help),           cmocka_unit_test(test_usage_errors),
+      cmocka_unit_test(test_modes_json),     cmocka_unit_test(test_campbell_json),
+      cmocka_unit_test(test_check_examples),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}

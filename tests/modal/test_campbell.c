@@ -1,0 +1,194 @@
+/* Campbell diagram of a gyroscopic rigid disk on springs, where every branch is known in closed
+ * form: tilt  Id w^2 -/+ Ip W w - kt = 0  (forward rises, backward falls), axial and lateral
+ * translation constant, torsion free (a rigid-body mode that must never be tracked). */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include "fixture.h"
+#include "gearrotor/modal.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define TWO_PI 6.283185307179586476925286766559
+
+static const double d_m = 10.0, d_id = 0.3, d_ip = 0.1, d_kt = 2.0e5, d_kz = 9.0e6, d_klat = 4.0e7;
+
+static gr_model_t *disk(void) {
+  gr_model_t *m = fx_model(1, 1);
+  const double mass[6] = {d_m, d_m, d_m, d_id, d_id, d_ip};
+  const double k[6] = {d_klat, d_klat, d_kz, d_kt, d_kt, 0.0};
+  for (size_t d = 0; d < 6; d++) {
+    FX(m->M, m, d, d) = mass[d];
+    FX(m->K, m, d, d) = k[d];
+  }
+  FX(m->G, m, GR_DIR_RX, GR_DIR_RY) = d_ip;
+  FX(m->G, m, GR_DIR_RY, GR_DIR_RX) = -d_ip;
+  fx_add_mesh(m, 2.0);
+  return m;
+}
+
+static double fw(double w) {
+  double a = d_ip * w;
+  return (a + sqrt(a * a + 4.0 * d_id * d_kt)) / (2.0 * d_id);
+}
+static double bw(double w) {
+  double a = d_ip * w;
+  return (-a + sqrt(a * a + 4.0 * d_id * d_kt)) / (2.0 * d_id);
+}
+
+enum { N_SPEEDS = 1001 };
+static const double w_max = 1500.0;
+
+static size_t find_track(const gr_campbell_t *c, double f_last) {
+  for (size_t t = 0; t < c->n_tracks; t++)
+    if (fabs(c->f_hz[t * c->n_speeds + c->n_speeds - 1] - f_last) < 1e-6 * f_last)
+      return t;
+  fail_msg("no track ends at %.9g Hz", f_last);
+  return SIZE_MAX;
+}
+
+static const gr_critical_t *find_critical(const gr_campbell_t *c, size_t track, gr_excitation_kind kind) {
+  const gr_critical_t *hit = NULL;
+  for (size_t k = 0; k < c->n_critical; k++)
+    if (c->critical[k].track == track && c->critical[k].kind == kind) {
+      assert_null(hit); /* each of these branches meets each line once */
+      hit = &c->critical[k];
+    }
+  assert_non_null(hit);
+  return hit;
+}
+
+static void test_campbell_disk(void **state) {
+  (void)state;
+  gr_model_t *m = disk();
+  double *speeds = malloc(N_SPEEDS * sizeof *speeds);
+  for (size_t k = 0; k < N_SPEEDS; k++)
+    speeds[k] = w_max * (double)k / (double)(N_SPEEDS - 1);
+  gr_campbell_t c;
+  gr_error_t err;
+  gr_error_init(&err);
+  assert_int_equal(gr_campbell(m, speeds, N_SPEEDS, 3, &c, &err), GR_OK);
+  assert_int_equal(c.n_tracks, 3);
+  assert_int_equal(c.n_speeds, N_SPEEDS);
+
+  /* The forward branch starts below the axial mode (816 < 949 rad/s) and ends above it (1104):
+   * ordering by frequency would swap the two tracks there, MAC tracking must not. */
+  size_t tf = find_track(&c, fw(w_max) / TWO_PI), tb = find_track(&c, bw(w_max) / TWO_PI);
+  size_t ta = find_track(&c, sqrt(d_kz / d_m) / TWO_PI);
+  assert_true(tf != tb && tf != ta && tb != ta);
+  for (size_t k = 0; k < N_SPEEDS; k++) {
+    double w = speeds[k];
+    assert_true(fabs(c.f_hz[tf * N_SPEEDS + k] - fw(w) / TWO_PI) < 1e-9 * fw(w));
+    if (!(fabs(c.f_hz[tb * N_SPEEDS + k] - bw(w) / TWO_PI) < 1e-9 * bw(w)))
+      fail_msg("k %zu: backward track %.12g Hz, want %.12g; forward track %.12g want %.12g", k,
+               c.f_hz[tb * N_SPEEDS + k], bw(w) / TWO_PI, c.f_hz[tf * N_SPEEDS + k], fw(w) / TWO_PI);
+    assert_true(fabs(c.f_hz[ta * N_SPEEDS + k] - sqrt(d_kz / d_m) / TWO_PI) < 1e-9 * sqrt(d_kz / d_m));
+    assert_int_equal(c.kind[ta * N_SPEEDS + k], GR_KIND_AXIAL);
+    assert_int_equal(c.kind[tf * N_SPEEDS + k], GR_KIND_LATERAL);
+    /* at rest the degenerate pair is split into forward and backward orbits as well */
+    assert_int_equal(c.whirl[tf * N_SPEEDS + k], GR_WHIRL_FORWARD);
+    assert_int_equal(c.whirl[tb * N_SPEEDS + k], GR_WHIRL_BACKWARD);
+    assert_int_equal(c.whirl[ta * N_SPEEDS + k], GR_WHIRL_NONE);
+    assert_true(fabs(c.zeta[tf * N_SPEEDS + k]) < 1e-9);
+    if (k > 0) {
+      assert_true(c.f_hz[tf * N_SPEEDS + k] > c.f_hz[tf * N_SPEEDS + k - 1]);
+      assert_true(c.f_hz[tb * N_SPEEDS + k] < c.f_hz[tb * N_SPEEDS + k - 1]);
+    }
+  }
+
+  /* Critical speeds. Linear interpolation of g(W) = f(W) - order W / 2 pi between grid points
+   * misplaces a root by about h^2 |g''| / (8 |g'|). On the forward branch at the 1X crossing
+   * (W = 1000 rad/s): f'' = Ip^2 4 Id kt / (2 Id (Ip^2 W^2 + 4 Id kt)^1.5) / 2 pi = 5.1e-6 Hz s^2,
+   * |g'| = (1 - 0.2) / 2 pi = 0.127, h = 1.5 rad/s, so the error is ~1e-5 rad/s; the backward and
+   * mesh-order crossings are smaller still. 1e-4 rad/s (1e-7 relative) covers it; the axial branch
+   * is constant, so its crossing is exact to rounding. */
+  const double tol = 1e-4;
+  /* 1X: (Id - Ip) W^2 = kt forward, (Id + Ip) W^2 = kt backward, W = w_axial */
+  assert_true(fabs(find_critical(&c, tf, GR_EXCITATION_SHAFT)->speed - sqrt(d_kt / (d_id - d_ip))) < tol);
+  assert_true(fabs(find_critical(&c, tb, GR_EXCITATION_SHAFT)->speed - sqrt(d_kt / (d_id + d_ip))) < tol);
+  assert_true(fabs(find_critical(&c, ta, GR_EXCITATION_SHAFT)->speed - sqrt(d_kz / d_m)) < 1e-9);
+  const gr_critical_t *cf = find_critical(&c, tf, GR_EXCITATION_SHAFT);
+  assert_true(fabs(cf->f_hz - cf->speed / TWO_PI) < 1e-6);
+  assert_true(cf->order == 1.0 && cf->source == 0);
+  /* mesh order 2: w = 2 W in the branch equations */
+  const gr_critical_t *mf = find_critical(&c, tf, GR_EXCITATION_MESH);
+  assert_true(fabs(mf->speed - sqrt(d_kt / (4.0 * d_id - 2.0 * d_ip))) < tol);
+  assert_true(mf->order == 2.0 && mf->source == 0);
+  assert_true(
+      fabs(find_critical(&c, tb, GR_EXCITATION_MESH)->speed - sqrt(d_kt / (4.0 * d_id + 2.0 * d_ip))) < tol);
+  assert_true(fabs(find_critical(&c, ta, GR_EXCITATION_MESH)->speed - 0.5 * sqrt(d_kz / d_m)) < 1e-9);
+  assert_int_equal(c.n_critical, 6);
+  for (size_t k = 1; k < c.n_critical; k++)
+    assert_true(c.critical[k].speed >= c.critical[k - 1].speed);
+
+  gr_campbell_free(&c);
+  free(speeds);
+  fx_free(m);
+}
+
+/* An excitation line through a grid point exactly is one crossing, not two. */
+static void test_campbell_exact_grid_crossing(void **state) {
+  (void)state;
+  gr_model_t *m = disk();
+  free(m->meshes);
+  m->meshes = NULL;
+  m->n_meshes = 0;
+  double wa = sqrt(d_kz / d_m);
+  /* 1X meets the axial mode at W = wa; put a grid point there (f is computed, so the crossing
+   * is exact only to rounding: either way there must be exactly one) */
+  double speeds[5] = {0.5 * wa, 0.9 * wa, wa, 1.1 * wa, 1.3 * wa};
+  gr_campbell_t c;
+  assert_int_equal(gr_campbell(m, speeds, 5, 3, &c, NULL), GR_OK);
+  size_t ta = SIZE_MAX, hits = 0;
+  for (size_t t = 0; t < c.n_tracks; t++)
+    if (c.kind[t * 5] == GR_KIND_AXIAL)
+      ta = t;
+  assert_true(ta != SIZE_MAX);
+  for (size_t k = 0; k < c.n_critical; k++)
+    if (c.critical[k].track == ta) {
+      hits++;
+      assert_true(fabs(c.critical[k].speed - wa) < 1e-9 * wa);
+    }
+  assert_int_equal(hits, 1);
+  gr_campbell_free(&c);
+  fx_free(m);
+}
+
+static void test_campbell_errors(void **state) {
+  (void)state;
+  gr_model_t *m = disk();
+  gr_campbell_t c;
+  gr_error_t err;
+  double down[3] = {100.0, 50.0, 200.0};
+  gr_error_init(&err);
+  assert_int_equal(gr_campbell(m, down, 3, 2, &c, &err), GR_E_INPUT);
+  assert_non_null(strstr(err.text, "ascending"));
+  assert_null(c.f_hz);
+  double same[2] = {100.0, 100.0};
+  assert_int_equal(gr_campbell(m, same, 2, 2, &c, NULL), GR_E_INPUT);
+  assert_int_equal(gr_campbell(m, down, 0, 2, &c, NULL), GR_E_INPUT);
+  assert_int_equal(gr_campbell(m, down, 1, 0, &c, NULL), GR_E_INPUT);
+  /* more tracks than flexible modes: clamped (6 DOF, 1 rigid: 5 flexible) */
+  double one[1] = {10.0};
+  assert_int_equal(gr_campbell(m, one, 1, 50, &c, NULL), GR_OK);
+  assert_int_equal(c.n_tracks, 5);
+  for (size_t t = 0; t < c.n_tracks; t++)
+    assert_true(c.f_hz[t] > 0.0 && c.kind[t] != GR_KIND_RIGID);
+  gr_campbell_free(&c);
+  fx_free(m);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_campbell_disk),
+      cmocka_unit_test(test_campbell_exact_grid_crossing),
+      cmocka_unit_test(test_campbell_errors),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,2 @@
+# Validation against published values (../shared/validation); each test cites its source.
+gr_test(test_friswell SOURCES test_friswell.c LIBS gr_config gr_modal gr_model)
