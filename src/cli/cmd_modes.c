@@ -1,12 +1,13 @@
 #include "cli.h"
 #include "gearrotor/modal.h"
 
+#include <errno.h>
 #include <jansson.h>
 #include <math.h>
 #include <string.h>
 
 const char gr_cli_modes_help[] =
-    "Usage: gearrotor modes FILE [--speed RPM] [--count N] [--json]\n"
+    "Usage: gearrotor modes FILE [--speed RPM] [--count N] [--json] [--shapes OUT.csv]\n"
     "\n"
     "Complex modes of the linear model M x'' + (C + Omega G) x' + K x = 0 at one driver speed:\n"
     "natural frequency (Hz, rad/s), damped frequency, damping ratio, logarithmic decrement,\n"
@@ -19,11 +20,14 @@ const char gr_cli_modes_help[] =
     "  --count N     number of flexible modes to list (default 12; rigid-body modes come on top)\n"
     "  --json        print JSON: {\"speed_rpm\", \"modes\": [{\"index\", \"f_hz\", \"wn_rad_s\",\n"
     "                \"wd_rad_s\", \"zeta\", \"log_dec\", \"whirl\", \"kind\", \"rigid\", ...}]}\n"
+    "  --shapes F    write the listed modes' shapes to CSV: one row per DOF, named by the DOF map\n"
+    "                (shaft@position:direction, SI units), real and imaginary part of each mode\n"
     "\n"
     "Example: gearrotor modes examples/seed-baseline.yaml --speed 3000 --count 8\n";
 
 typedef struct {
   const char *file;
+  const char *shapes;
   double speed;
   bool speed_given;
   long count;
@@ -39,6 +43,10 @@ static int parse_args(int argc, char **argv, modes_args_t *a) {
       return -1;
     } else if (strcmp(arg, "--json") == 0) {
       a->json = true;
+    } else if (strcmp(arg, "--shapes") == 0) {
+      if (i + 1 >= argc)
+        return gr_cli_usage_error("modes", "%s needs a value", arg);
+      a->shapes = argv[++i];
     } else if (strcmp(arg, "--speed") == 0 || strcmp(arg, "--count") == 0) {
       if (i + 1 >= argc)
         return gr_cli_usage_error("modes", "%s needs a value", arg);
@@ -105,16 +113,62 @@ void gr_cli_print_modes(FILE *out, const gr_system_t *sys, const gr_model_t *mod
               "-", "-", "-", "-", "rigid", m->share_lateral, m->share_torsional, m->share_axial);
       continue;
     }
+    /* Round-off leaves undamped modes at zeta ~ -1e-17; print those as the 0 they are. */
+    const double zeta = fabs(m->zeta) < 5e-6 ? 0.0 : m->zeta;
+    const double log_dec = fabs(m->log_dec) < 5e-5 ? 0.0 : m->log_dec;
     char logdec[32];
     if (isfinite(m->log_dec))
-      snprintf(logdec, sizeof logdec, "%9.4f", m->log_dec);
+      snprintf(logdec, sizeof logdec, "%9.4f", log_dec);
     else
       snprintf(logdec, sizeof logdec, "%9s", "overdamp");
     fprintf(out, "%4zu %11.3f %12.2f %12.2f %9.5f %s  %-8s %-9s %4.2f/%4.2f/%4.2f\n", m->index, m->f_hz,
-            m->wn_rad_s, m->wd_rad_s, m->zeta, logdec, gr_whirl_name(m->whirl), gr_mode_kind_name(m->kind),
+            m->wn_rad_s, m->wd_rad_s, zeta, logdec, gr_whirl_name(m->whirl), gr_mode_kind_name(m->kind),
             m->share_lateral, m->share_torsional, m->share_axial);
     ++shown;
   }
+}
+
+/* Writes the shapes of the listed modes, beside the target and renamed into place. */
+static int write_shapes(const char *path, const gr_system_t *sys, const gr_model_t *model,
+                        const gr_modes_t *modes, long count) {
+  char tmp[GR_PATH_MAX + 8];
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  FILE *f = fopen(tmp, "w");
+  if (!f) {
+    fprintf(stderr, "gearrotor modes: error: %s: cannot write (%s)\n", path, strerror(errno));
+    return 4;
+  }
+  size_t last = 0;
+  long shown = 0;
+  for (size_t i = 0; i < modes->n_modes; ++i) {
+    if (!modes->modes[i].rigid && shown >= count)
+      break;
+    shown += !modes->modes[i].rigid;
+    last = i + 1;
+  }
+  fprintf(f, "dof,shaft,position_m,direction");
+  for (size_t k = 0; k < last; ++k)
+    fprintf(f, ",mode%zu_%.6ghz_re,mode%zu_%.6ghz_im", k + 1, modes->modes[k].f_hz, k + 1,
+            modes->modes[k].f_hz);
+  fputc('\n', f);
+  for (size_t d = 0; d < model->n_dof; ++d) {
+    char label[GR_NAME_MAX + 48];
+    gr_model_dof_label(model, sys, d, label, sizeof label);
+    const gr_node_t *nd = &model->nodes[model->dofs[d].node];
+    fprintf(f, "%s,%s,%.9g,%s", label, sys->shafts[nd->shaft].name, nd->position,
+            gr_dir_name(model->dofs[d].dir));
+    for (size_t k = 0; k < last; ++k) {
+      const double complex z = modes->shapes[d + model->n_dof * k];
+      fprintf(f, ",%.9g,%.9g", creal(z), cimag(z));
+    }
+    fputc('\n', f);
+  }
+  if (fclose(f) != 0 || rename(tmp, path) != 0) {
+    fprintf(stderr, "gearrotor modes: error: %s: cannot write (%s)\n", path, strerror(errno));
+    remove(tmp);
+    return 4;
+  }
+  return 0;
 }
 
 int gr_cli_modes(int argc, char **argv) {
@@ -135,6 +189,8 @@ int gr_cli_modes(int argc, char **argv) {
   if (st != GR_OK) {
     gr_cli_report(&err);
     rc = gr_status_exit_code(st);
+  } else if (a.shapes && (rc = write_shapes(a.shapes, &sys, &model, &modes, a.count)) != 0) {
+    /* reported */
   } else if (a.json) {
     json_t *root = json_object();
     json_object_set_new(root, "study", json_string(sys.name));
