@@ -22,3 +22,12 @@ if(GR_BUILD_TESTS)
   gr_require(GR_CMOCKA cmocka libcmocka-dev)
 endif()
 find_library(GR_LIBM m REQUIRED)
+find_package(Threads REQUIRED)
+
+# SUNDIALS ships a CMake package config (not pkg-config) in Debian.
+find_package(SUNDIALS 6.0 CONFIG QUIET)
+if(NOT SUNDIALS_FOUND)
+  message(FATAL_ERROR "gearrotor needs SUNDIALS >= 6 (ARKODE, CVODE): install the Debian package "
+                      "'libsundials-dev' (apt-get install libsundials-dev) or run scripts/install-deps.sh")
+endif()
+message(STATUS "Found SUNDIALS ${SUNDIALS_VERSION}")

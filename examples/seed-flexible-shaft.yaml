@@ -1,5 +1,6 @@
 # The seed paper's helical-gear flexible-rotor-bearing system (../shared/seed), flexible-shaft case (its Table 4):
-# two parallel 400 mm shafts, a 40/50-tooth helical pair at mid-span, two linear bearings per shaft.
+# two parallel 400 mm shafts, a 40/50-tooth helical pair at mid-span, two bearings per shaft with
+# the paper's radial clearance, backlash and time-varying stiffness in the mesh.
 # Every value the paper does not state is marked "assumed" with the reason beside it.
 study:
   name: seed-flexible-shaft
@@ -53,25 +54,34 @@ bearings:
   - name: driver-left
     shaft: driver
     position: 0 mm              # assumed: bearings at the shaft ends
-    law: linear                 # the paper's clearance law comes later; linear for the modal baseline
-    stiffness: 1e8 N/m          # paper: k_b, both radial directions
+    law: clearance-radial       # paper: piecewise-linear clearance law; assumed: on the radial distance |(x, y)|
+                                # (a bearing's play is round), not per axis (clearance-axes is the paper's literal form)
+    clearance: 10 um            # paper: c_b
+    contact_stiffness: 1e8 N/m  # paper: k_b, the stiffness once the clearance is taken up
+    stiffness: 1e8 N/m          # paper: k_b, both radial directions (the in-contact stiffness of the linear analyses)
     axial_stiffness: 1e8 N/m    # assumed: one locating bearing per shaft carries the axial mesh force
   - name: driver-right
     shaft: driver
     position: 400 mm            # assumed: shaft end
-    law: linear
-    stiffness: 1e8 N/m          # paper: k_b
+    law: clearance-radial       # paper (as driver-left)
+    clearance: 10 um            # paper: c_b
+    contact_stiffness: 1e8 N/m  # paper: k_b
+    stiffness: 1e8 N/m          # paper: k_b (linear analyses)
   - name: driven-left
     shaft: driven
     position: 0 mm              # assumed: shaft end
-    law: linear
-    stiffness: 1e8 N/m          # paper: k_b
+    law: clearance-radial       # paper (as driver-left)
+    clearance: 10 um            # paper: c_b
+    contact_stiffness: 1e8 N/m  # paper: k_b
+    stiffness: 1e8 N/m          # paper: k_b (linear analyses)
     axial_stiffness: 1e8 N/m    # assumed: locating bearing of the driven shaft
   - name: driven-right
     shaft: driven
     position: 400 mm            # assumed: shaft end
-    law: linear
-    stiffness: 1e8 N/m          # paper: k_b
+    law: clearance-radial       # paper (as driver-left)
+    clearance: 10 um            # paper: c_b
+    contact_stiffness: 1e8 N/m  # paper: k_b
+    stiffness: 1e8 N/m          # paper: k_b (linear analyses)
   # Bearing damping and tilting stiffness are 0: assumed, the paper's Rayleigh damping covers dissipation.
 
 meshes:
@@ -80,6 +90,19 @@ meshes:
     driven: wheel
     position_angle: 0 deg       # assumed: wheel centre along +x from the pinion centre
     stiffness: 3.85e8 N/m       # assumed: ISO 6336 mean mesh stiffness c_gamma_alpha b (validation section 1.4)
+    # assumed: contact-line variation of the helical pair (../shared/validation section 1.4) with uniform
+    # stiffness per unit contact length: k_m = k0 (1 + 2 sum_n s_n cos(n w_m t - phi_n)),
+    # s_n = sinc(n eps_a) sinc(n eps_b) (sign kept), sinc(x) = sin(pi x)/(pi x), phi_n = pi n (eps_a + eps_b),
+    # eps_a = 1.585, eps_b = 0.726, so cos = 2 k0 s_n cos(phi_n), sin = 2 k0 s_n sin(phi_n) with k0 = 3.85e8 N/m:
+    #   n = 1: s_n = -0.064408, 2|s_n| = 0.1288;  n = 2: s_n = 0.011078, 0.0222;  n = 3: s_n = 0.003612, 0.0072
+    # (t = 0 where the validation formula puts tau = 0; the paper gives no phase).
+    stiffness_harmonics:
+      - {cos: -2.7747e7 N/m, sin: -4.1106e7 N/m}   # n = 1, |a + ib| = 0.1288 k0
+      - {cos: -3.1900e6 N/m, sin: 7.9113e6 N/m}    # n = 2, 0.0222 k0
+      - {cos: -2.7198e6 N/m, sin: 5.8109e5 N/m}    # n = 3, 0.0072 k0
+    backlash: 40 um             # paper: l_b, half the total backlash
+    damping_ratio: 0.1          # paper: c_m = 0.1 of critical (2 zeta sqrt(k0 m_e))
+    # transmission_error: none, assumed 0: the paper writes e_m in the mesh deflection but gives no value.
     center_distance: 143.664 mm # r_p1 + r_p2 = 63.851 + 79.813 mm, stated as a cross-check
 
 drive:
@@ -98,6 +121,18 @@ model:
   rayleigh_alpha: 0.1 1/s       # paper
   rayleigh_beta: 1e-5 s         # paper
   gravity: 9.81 m/s^2           # assumed: horizontal shafts, gravity along -y
+
+solver:
+  method: arkode-imex           # assumed: the paper's RK4 at h = 1e-5 s can exceed its stability limit with
+                                # k_b, k_m ~ 1e8 N/m and fine elements; linear part implicit, contact forces explicit.
+                                # method: rk4 with step: 1e-5 s reproduces the paper's integrator.
+  rtol: 1e-6                    # assumed: default
+  atol: 1e-12                   # assumed: default (SI: m, m/s)
+
+simulate:
+  transient_revs: 200           # assumed: default; the paper says only "after transients die out"
+  revs: 100                     # assumed: default; recorded driver revolutions
+  samples_per_rev: 64           # assumed: default
 
 reference:
   shaft_stiffness:              # paper, Table 2 (L = 400 mm); printed beside the model's own value

@@ -10,6 +10,7 @@ packages=(
   libyaml-dev          # study files
   liblapacke-dev libopenblas-dev   # dense linear algebra (eigenproblems, solves)
   libjansson-dev       # JSON output
+  libsundials-dev      # time integration (ARKODE, CVODE)
   libcmocka-dev        # unit tests
   clang-format         # one code style, checked by the test command
   time                 # GNU time -v for bench/run.sh

@@ -7,10 +7,12 @@ function(gr_test name)
   target_compile_definitions(${name} PRIVATE GR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              GR_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}")
   add_test(NAME ${name} COMMAND ${name})
+  # As the CLI does: one BLAS thread per process (parallelism is over operating points).
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
 endfunction()
 
 # Each module's tests live in their own folder with their own CMakeLists.txt.
-foreach(dir core config model modal validation cli)
+foreach(dir core config model modal solve validation cli)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -42,17 +42,56 @@ typedef struct {
   gr_dir dir;
 } gr_dof_t;
 
-/* The linearised mesh: deflection along the tooth normal  delta = v . X[dof] - e(t).
- * dof[0..5] are gear1's node DOF, dof[6..11] gear2's. */
+/* A mesh: deflection along the tooth normal  delta = v . X[dof] - e(t).
+ * dof[0..5] are gear1's node DOF, dof[6..11] gear2's. The force along n is
+ * F = k_m(t) f(delta) + c_m delta', with f the backlash dead zone and
+ * k_m(t) = k0 + sum_n a_n cos(n w_m t) + b_n sin(n w_m t),  w_m = order * driver speed;
+ * e(t) = e0 + sum_n ec_n cos(n w_m t) + es_n sin(n w_m t). */
 typedef struct {
+  size_t mesh; /* index into the system's meshes */
   size_t dof[12];
   double v[12];
-  double normal[3];  /* unit tooth normal n (global frame) */
-  double contact[3]; /* mesh point P relative to gear1's centre */
-  double stiffness;  /* k0, N/m */
-  double damping;    /* c_m, N s/m */
-  double order;      /* mesh frequency / driver speed: teeth of gear1 times its shaft's |spin ratio| */
+  double normal[3];       /* unit tooth normal n (global frame) */
+  double contact[3];      /* mesh point P relative to gear1's centre */
+  double stiffness;       /* k0, N/m (given, or derived by ISO 6336) */
+  double damping;         /* c_m, N s/m (given, or 2 zeta sqrt(k0 m_e)) */
+  double order;           /* mesh frequency / driver speed: teeth of gear1 times its shaft's |spin ratio| */
+  double equivalent_mass; /* m_e of the pair along the normal, kg (for the damping ratio) */
+  size_t n_harmonics;
+  double stiffness_cos[GR_MAX_HARMONICS], stiffness_sin[GR_MAX_HARMONICS];
+  double backlash; /* half-width, m; 0 = none */
+  double te_mean;
+  size_t n_te;
+  double te_cos[GR_MAX_HARMONICS], te_sin[GR_MAX_HARMONICS];
 } gr_mesh_link_t;
+
+/* A bearing's radial law as the time response evaluates it (the linear part of every bearing,
+ * and the whole of a LINEAR one, is in K_struct / C_struct). */
+typedef struct {
+  size_t bearing; /* index into the system's bearings */
+  gr_bearing_law law;
+  size_t node;
+  size_t dof_x, dof_y;
+  double clearance;
+  double contact_stiffness;
+  int n_balls;
+  double hertz_constant;
+  double cage_ratio; /* cage speed / shaft speed = (1 - d cos(alpha) / D) / 2 (outer ring fixed) */
+  double spin_ratio; /* shaft speed / driver speed */
+  /* The in-contact radial stiffness of the system bearing (its kxx, kyy, kxy, kyx), the same the
+   * linearised K carries: a nonlinear bearing acts with it when gr_forces_options_t switches the
+   * nonlinear laws off, so that K_struct + that term = K. */
+  double kxx, kyy, kxy, kyx;
+} gr_bearing_link_t;
+
+/* Unbalance of a gear or disk: F = m e w^2 (cos(w t + phi), sin(w t + phi)), w its shaft's speed
+ * (signed: a shaft spinning about -z carries its unbalance clockwise). */
+typedef struct {
+  size_t node;
+  double me;    /* m e, kg m */
+  double phase; /* rad */
+  double spin_ratio;
+} gr_unbalance_t;
 
 typedef struct {
   size_t n_nodes;
@@ -61,9 +100,15 @@ typedef struct {
   gr_dof_t *dofs;
 
   double *M; /* mass */
-  double *K; /* stiffness (shafts, bearings, linear mesh) */
-  double *C; /* damping: Rayleigh alpha M + beta K plus bearing and mesh damping */
+  double *K; /* linearised stiffness: K_struct + mesh k0 v v^T + radial stiffness of nonlinear bearings */
+  double *C; /* linearised damping: C_struct + mesh c_m v v^T */
   double *G; /* gyroscopic, per unit driver speed (rad/s); skew-symmetric */
+  /* The structure alone, without the mesh and without the radial terms of nonlinear bearings:
+   * the part of M X'' + (C + W G) X' + K X that stays linear in the time response.
+   * Rayleigh damping acts on it: C_struct = alpha M + beta K_struct + bearing dampers (mesh damping
+   * is c_m, so a beta on the mesh stiffness would count it twice). */
+  double *K_struct;
+  double *C_struct;
 
   size_t n_shafts;
   size_t *shaft_first_node; /* per shaft: first global node */
@@ -77,6 +122,10 @@ typedef struct {
 
   size_t n_meshes;
   gr_mesh_link_t *meshes;
+  size_t n_bearings;
+  gr_bearing_link_t *bearings; /* one per system bearing, in order */
+  size_t n_unbalance;
+  gr_unbalance_t *unbalance; /* gears and disks with e > 0 */
 
   double *f_gravity; /* static load vector from gravity, N and N m */
   double *f_torque;  /* static load vector from the drive and load torques */
@@ -102,6 +151,35 @@ void gr_model_dof_label(const gr_model_t *model, const gr_system_t *sys, size_t 
  * Leaves dof, stiffness, damping and order untouched. */
 void gr_mesh_kinematics(const gr_gear_t *driver, const gr_gear_t *driven, double position_angle,
                         double driver_spin_sign, gr_mesh_link_t *link);
+
+/* ISO 6336-1 (method B) mesh stiffness of a helical pair without profile shift, and the
+ * variation of the total contact-line length over a mesh cycle (../shared/validation §1.4). */
+typedef struct {
+  double transverse_pressure_angle; /* alpha_t, rad (= alpha_wt without profile shift) */
+  double pitch_radius[2];           /* r_p = z m_n / (2 cos beta), m */
+  double base_radius[2];            /* r_b = r_p cos alpha_t, m (from the geometry, not a given r_b) */
+  double tip_radius[2];             /* r_a = r_p + h_a* m_n, m */
+  double face_width;                /* b, the common face width (smaller of the two), m */
+  double basic_rack_factor;         /* C_B */
+  double transverse_contact_ratio;  /* eps_alpha */
+  double overlap_ratio;             /* eps_beta */
+  double virtual_teeth[2];          /* z_n = z / (cos^2 beta_b cos beta) */
+  double q_prime;                   /* mm um / N */
+  double c_prime_th;                /* theoretical single-tooth stiffness, N/(mm um) */
+  double c_prime;       /* single-tooth stiffness c', N/(mm um), with C_M C_R C_B cos(beta) and the
+                         * line-load correction */
+  double c_gamma_alpha; /* mesh stiffness, N/(mm um) */
+  double line_load;     /* F_t / b, N/mm, used for the load correction */
+  double k0;            /* mean mesh stiffness c_gamma_alpha b, N/m (along the tooth normal) */
+  size_t n_harmonics;
+  double harmonic_cos[GR_MAX_HARMONICS], harmonic_sin[GR_MAX_HARMONICS]; /* a_n, b_n, N/m */
+  double harmonic_magnitude[GR_MAX_HARMONICS]; /* 2 |sinc(n eps_a) sinc(n eps_b)|: relative to k0 */
+} gr_iso6336_t;
+
+/* torque: the driver gear's transmitted torque (N m) for the line-load correction (0: none).
+ * n_harmonics: how many harmonics to return (<= GR_MAX_HARMONICS). */
+gr_status gr_mesh_iso6336(const gr_gear_t *driver, const gr_gear_t *driven, double torque, size_t n_harmonics,
+                          gr_iso6336_t *out, gr_error_t *err);
 
 /* ---- Element matrices (exposed for validation tests) ---- */
 

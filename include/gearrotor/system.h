@@ -95,7 +95,22 @@ typedef struct {
   gr_source_t src;
 } gr_gear_t;
 
-typedef enum { GR_BEARING_LINEAR = 0 } gr_bearing_law;
+/* Radial force laws of a bearing (the axial, tilting and torsional terms are always linear).
+ * - LINEAR: the coefficients kxx ... cyx.
+ * - CLEARANCE_AXES: the paper's piecewise-linear law applied to x and y separately:
+ *   F_x = -k (x - c sgn x) for |x| > c, else 0 (a square clearance box).
+ * - CLEARANCE_RADIAL: the physically circular form: with r = |(x, y)|,
+ *   F = -k (r - c) (x, y) / r for r > c, else 0.
+ * - BALL: Hertzian rolling elements, F = -K sum_j max(0, delta_j)^(3/2) (cos th_j, sin th_j),
+ *   delta_j = x cos th_j + y sin th_j - c, th_j = w_cage t + 2 pi j / n_b.
+ * For modal analysis and every linearisation the radial stiffness is kxx, kyy, kxy, kyx
+ * (the in-contact stiffness); the nonlinear law replaces them in the time response. */
+typedef enum {
+  GR_BEARING_LINEAR = 0,
+  GR_BEARING_CLEARANCE_AXES = 1,
+  GR_BEARING_CLEARANCE_RADIAL = 2,
+  GR_BEARING_BALL = 3
+} gr_bearing_law;
 
 /* A bearing joining a shaft node to ground. Coefficients are SI; cross terms may be
  * non-symmetric (fluid-film style). The tilting stiffness acts on both tilts (theta_x, theta_y). */
@@ -109,8 +124,25 @@ typedef struct {
   double kzz, czz;           /* axial, N/m and N s/m */
   double ktilt, ctilt;       /* tilting, N m/rad and N m s/rad */
   double ktorsion, ctorsion; /* torsional restraint (normally 0), N m/rad, N m s/rad */
+  /* Nonlinear laws */
+  double clearance;         /* radial clearance c (half the diametral play), m; >= 0 */
+  double contact_stiffness; /* k of the clearance laws, N/m (default: kxx) */
+  int n_balls;              /* BALL: number of rolling elements */
+  double ball_diameter;     /* BALL: m */
+  double pitch_diameter;    /* BALL: m */
+  double contact_angle;     /* BALL: rad */
+  double hertz_constant;    /* BALL: K, N/m^1.5 */
   gr_source_t src;
 } gr_bearing_t;
+
+#define GR_MAX_HARMONICS 8
+
+/* How the mesh stiffness k_m(t) is given:
+ * - FOURIER: k0 = stiffness, plus harmonics a_n cos(n w_m t) + b_n sin(n w_m t);
+ * - ISO6336: k0 and the harmonics derived from the gear geometry (ISO 6336-1 method B
+ *   single-tooth stiffness c', mesh stiffness c_gamma_alpha with its line-load correction, and
+ *   the contact-line length of the helical pair over a mesh cycle). */
+typedef enum { GR_MESH_STIFFNESS_FOURIER = 0, GR_MESH_STIFFNESS_ISO6336 = 1 } gr_mesh_stiffness_model;
 
 /* A gear mesh. gear1 drives gear2 (power flows 1 -> 2); the driven gear spins opposite
  * (external mesh) at z1/z2 of the driver's speed. */
@@ -118,9 +150,20 @@ typedef struct {
   char name[GR_NAME_MAX];
   size_t gear1, gear2;
   double position_angle;  /* psi, rad: direction from gear1's centre to gear2's centre in the x-y plane */
-  double stiffness;       /* mean mesh stiffness k0 along the tooth normal, N/m */
-  double damping;         /* mesh damping c_m, N s/m (0 = none in the linear model) */
+  double stiffness;       /* mean mesh stiffness k0 along the tooth normal, N/m (FOURIER) */
+  double damping;         /* mesh damping c_m, N s/m, when damping_given */
+  bool damping_given;     /* else c_m = 2 damping_ratio sqrt(k0 m_e) */
+  double damping_ratio;   /* zeta_m (the paper: 0.1) */
   double center_distance; /* m: r_p1 + r_p2 (no profile shift) */
+  gr_mesh_stiffness_model stiffness_model;
+  size_t n_harmonics;                     /* FOURIER harmonics given */
+  double stiffness_cos[GR_MAX_HARMONICS]; /* a_n, N/m */
+  double stiffness_sin[GR_MAX_HARMONICS]; /* b_n, N/m */
+  double backlash; /* half-width l_b of the dead zone, m; 0 = no backlash (contact never lost) */
+  double te_mean;  /* static transmission error e_m: mean, m */
+  size_t n_te;
+  double te_cos[GR_MAX_HARMONICS]; /* e_m harmonics at n w_m, m */
+  double te_sin[GR_MAX_HARMONICS];
   gr_source_t src;
 } gr_mesh_t;
 
@@ -152,6 +195,30 @@ typedef struct {
   gr_source_t src;
 } gr_operating_t;
 
+typedef enum {
+  GR_SOLVER_RK4 = 0,         /* fixed-step classic Runge-Kutta (the paper's method) */
+  GR_SOLVER_ARKODE_ERK = 1,  /* SUNDIALS ARKODE ERKStep, adaptive explicit */
+  GR_SOLVER_ARKODE_IMEX = 2, /* SUNDIALS ARKODE ARKStep, linear part implicit, nonlinear forces explicit */
+  GR_SOLVER_CVODE_BDF = 3,   /* SUNDIALS CVODE BDF, the stiff reference */
+  GR_SOLVER_NEWMARK = 4      /* Newmark-beta average acceleration with Newton iterations */
+} gr_solver_kind;
+
+typedef struct {
+  gr_solver_kind kind;
+  double step;              /* fixed step (rk4, newmark) or initial step hint, s; 0 = default */
+  double rtol, atol;        /* adaptive solvers: relative and absolute tolerance (m, m/s) */
+  long max_steps;           /* per output interval; 0 = default */
+  bool allow_unstable_step; /* rk4: warn instead of refusing a step beyond the stability limit */
+} gr_solver_options_t;
+
+/* Time-response settings of a study (the `simulate` section). */
+typedef struct {
+  double transient_revs; /* driver revolutions discarded before recording */
+  double revs;           /* driver revolutions recorded */
+  int samples_per_rev;   /* output samples per driver revolution (at exact instants) */
+  gr_source_t src;
+} gr_simulate_options_t;
+
 typedef struct {
   char name[GR_NAME_MAX];
   char title[256];
@@ -175,6 +242,8 @@ typedef struct {
   gr_torque_t load;
   gr_operating_t operating;
   gr_model_options_t options;
+  gr_solver_options_t solver;
+  gr_simulate_options_t simulate;
 
   /* Reference values from the literature that the report prints beside the model's own
    * (e.g. the paper's shaft stiffness k_s); NaN when absent. */

@@ -15,6 +15,8 @@ static const gr_cli_command_t commands[] = {
      gr_cli_modes},
     {"campbell", "Campbell diagram and critical speeds over a speed range", gr_cli_campbell_help,
      gr_cli_campbell},
+    {"simulate", "nonlinear time response at one speed (probes, RMS, CSV)", gr_cli_simulate_help,
+     gr_cli_simulate},
     {"static", "static deflection under gravity and drive torque; shaft stiffness", gr_cli_static_help,
      gr_cli_static},
 };

@@ -52,8 +52,18 @@ typedef struct {
   { .key = k, .kind = GR__K_ENUM, .options = opts }
 
 static const char *const hand_names[] = {"right", "left", NULL}; /* = gr_hand order */
-static const char *const law_names[] = {"linear", NULL};         /* = gr_bearing_law order */
+/* = gr_bearing_law order */
+static const char *const law_names[] = {"linear", "clearance-axes", "clearance-radial", "ball", NULL};
 static const char *const beam_names[] = {"euler-bernoulli", "timoshenko", NULL};
+/* = gr_mesh_stiffness_model order */
+static const char *const stiffness_model_names[] = {"fourier", "iso6336", NULL};
+/* = gr_solver_kind order */
+static const char *const solver_names[] = {"rk4", "arkode-erk", "arkode-imex", "cvode-bdf", "newmark", NULL};
+
+_Static_assert(N_OF(law_names) == GR_BEARING_BALL + 2, "law_names follows gr_bearing_law");
+_Static_assert(N_OF(stiffness_model_names) == GR_MESH_STIFFNESS_ISO6336 + 2,
+               "stiffness_model_names follows gr_mesh_stiffness_model");
+_Static_assert(N_OF(solver_names) == GR_SOLVER_NEWMARK + 2, "solver_names follows gr_solver_kind");
 
 static const gr__keydef top_keys[] = {
     KIND("study", GR__K_MAP, 0),         KIND("materials", GR__K_LIST, GR__REQ),
@@ -62,6 +72,7 @@ static const gr__keydef top_keys[] = {
     KIND("meshes", GR__K_LIST, 0),       KIND("drive", GR__K_MAP, 0),
     KIND("load", GR__K_MAP, 0),          KIND("operating", GR__K_MAP, GR__REQ),
     KIND("model", GR__K_MAP, 0),         KIND("reference", GR__K_MAP, 0),
+    KIND("solver", GR__K_MAP, 0),        KIND("simulate", GR__K_MAP, 0),
 };
 
 static const gr__keydef study_keys[] = {NAME("name", 0), KIND("title", GR__K_TEXT, 0)};
@@ -154,6 +165,39 @@ static const gr__keydef bearing_keys[] = {
     NONNEG("tilting_damping", GR_Q_ROT_DAMPING, 0),
     NONNEG("torsional_stiffness", GR_Q_ROT_STIFFNESS, 0),
     NONNEG("torsional_damping", GR_Q_ROT_DAMPING, 0),
+    /* Nonlinear laws; which law takes which key is bearing_law_keys below. */
+    NONNEG("clearance", GR_Q_LENGTH, 0),
+    POSITIVE("contact_stiffness", GR_Q_STIFFNESS, 0),
+    {.key = "balls",
+     .kind = GR__K_INT,
+     .flags = GR__LO_GE | GR__HI_LE,
+     .lo = 3,
+     .hi = 1000,
+     .rule = "must be >= 3 and <= 1000"},
+    POSITIVE("ball_diameter", GR_Q_LENGTH, 0),
+    POSITIVE("pitch_diameter", GR_Q_LENGTH, 0),
+    NUM("contact_angle", GR_Q_ANGLE, GR__LO_GE | GR__HI_LT, 0.0, 90.0 * DEG, "must be >= 0 deg and < 90 deg"),
+    POSITIVE("hertz_constant", GR_Q_HERTZ, 0),
+};
+
+#define LAW_BIT(l)     (1u << (l))
+#define CLEARANCE_LAWS (LAW_BIT(GR_BEARING_CLEARANCE_AXES) | LAW_BIT(GR_BEARING_CLEARANCE_RADIAL))
+
+/* The keys of the nonlinear laws: which laws take them, which require them. */
+static const struct {
+  const char *key;
+  unsigned laws;     /* LAW_BIT of every law that takes the key */
+  unsigned required; /* LAW_BIT of every law that needs it */
+  const char *which; /* the laws, as users read them */
+} bearing_law_keys[] = {
+    {"clearance", CLEARANCE_LAWS | LAW_BIT(GR_BEARING_BALL), CLEARANCE_LAWS,
+     "laws 'clearance-axes', 'clearance-radial' and 'ball'"},
+    {"contact_stiffness", CLEARANCE_LAWS, 0, "laws 'clearance-axes' and 'clearance-radial'"},
+    {"balls", LAW_BIT(GR_BEARING_BALL), LAW_BIT(GR_BEARING_BALL), "law 'ball'"},
+    {"ball_diameter", LAW_BIT(GR_BEARING_BALL), LAW_BIT(GR_BEARING_BALL), "law 'ball'"},
+    {"pitch_diameter", LAW_BIT(GR_BEARING_BALL), LAW_BIT(GR_BEARING_BALL), "law 'ball'"},
+    {"contact_angle", LAW_BIT(GR_BEARING_BALL), 0, "law 'ball'"},
+    {"hertz_constant", LAW_BIT(GR_BEARING_BALL), LAW_BIT(GR_BEARING_BALL), "law 'ball'"},
 };
 
 static const gr__keydef mesh_keys[] = {
@@ -161,9 +205,28 @@ static const gr__keydef mesh_keys[] = {
     NAME("driver", GR__REQ),
     NAME("driven", GR__REQ),
     ANYNUM("position_angle", GR_Q_ANGLE, 0),
-    POSITIVE("stiffness", GR_Q_STIFFNESS, GR__REQ),
+    POSITIVE("stiffness", GR_Q_STIFFNESS, 0), /* required unless stiffness_model: iso6336 */
+    ENUM("stiffness_model", stiffness_model_names),
+    KIND("stiffness_harmonics", GR__K_LIST, 0),
     NONNEG("damping", GR_Q_DAMPING, 0),
+    NUM("damping_ratio", GR_Q_DIMENSIONLESS, GR__LO_GE | GR__HI_LT, 0.0, 2.0, "must be >= 0 and < 2"),
+    NONNEG("backlash", GR_Q_LENGTH, 0),
+    KIND("transmission_error", GR__K_MAP, 0),
     POSITIVE("center_distance", GR_Q_LENGTH, 0),
+};
+
+/* One harmonic n of a Fourier series: cos and sin coefficients (each default 0). */
+static const gr__keydef stiffness_harmonic_keys[] = {
+    ANYNUM("cos", GR_Q_STIFFNESS, 0),
+    ANYNUM("sin", GR_Q_STIFFNESS, 0),
+};
+static const gr__keydef te_harmonic_keys[] = {
+    ANYNUM("cos", GR_Q_LENGTH, 0),
+    ANYNUM("sin", GR_Q_LENGTH, 0),
+};
+static const gr__keydef te_keys[] = {
+    ANYNUM("mean", GR_Q_LENGTH, 0),
+    KIND("harmonics", GR__K_LIST, 0),
 };
 
 static const gr__keydef drive_keys[] = {
@@ -192,6 +255,26 @@ static const gr__keydef model_keys[] = {
     NONNEG("rayleigh_alpha", GR_Q_INVERSE_TIME, 0),
     NONNEG("rayleigh_beta", GR_Q_TIME, 0),
     NONNEG("gravity", GR_Q_ACCELERATION, 0),
+};
+
+static const gr__keydef solver_keys[] = {
+    ENUM("method", solver_names),
+    POSITIVE("step", GR_Q_TIME, 0),
+    NUM("rtol", GR_Q_DIMENSIONLESS, GR__LO_GT | GR__HI_LE, 0.0, 0.1, "must be > 0 and <= 0.1"),
+    POSITIVE("atol", GR_Q_DIMENSIONLESS, 0),
+    {.key = "max_steps", .kind = GR__K_INT, .flags = GR__LO_GE, .lo = 1, .rule = "must be >= 1"},
+    KIND("allow_unstable_step", GR__K_BOOL, 0),
+};
+
+static const gr__keydef simulate_keys[] = {
+    NONNEG("transient_revs", GR_Q_DIMENSIONLESS, 0),
+    POSITIVE("revs", GR_Q_DIMENSIONLESS, 0),
+    {.key = "samples_per_rev",
+     .kind = GR__K_INT,
+     .flags = GR__LO_GE | GR__HI_LE,
+     .lo = 1,
+     .hi = 1000000,
+     .rule = "must be >= 1 and <= 1000000"},
 };
 
 static const gr__keydef reference_keys[] = {KIND("shaft_stiffness", GR__K_MAP, 0)};
@@ -647,6 +730,57 @@ static void parse_gears(loader_t *L, const gr__ynode *node, const char *path) {
   }
 }
 
+/* The keys of the nonlinear radial laws. A key the bearing's law does not take is an error at the
+ * key (it would otherwise be silently ignored); with an unknown law only the values themselves are
+ * checked, since which keys apply is not known. */
+static void parse_bearing_law(loader_t *L, gr__map *m, gr_bearing_t *b, bool law_ok, bool kxx_ok) {
+  char kpath[GR__PATH_LEN];
+  unsigned bit = LAW_BIT(b->law);
+  const char *law = law_names[b->law];
+  for (size_t k = 0; law_ok && k < N_OF(bearing_law_keys); k++) {
+    const char *key = bearing_law_keys[k].key;
+    if (gr__map_has(m, key) && !(bearing_law_keys[k].laws & bit)) {
+      gr__path_key(kpath, m->path, key);
+      gr__report(&L->c, gr__map_key_node(m, key), kpath, NULL,
+                 "'%s' applies to %s only (this bearing's law is '%s')", key, bearing_law_keys[k].which, law);
+    } else if (!gr__map_has(m, key) && (bearing_law_keys[k].required & bit) && !gr__map_suggested(m, key)) {
+      char why[128];
+      snprintf(why, sizeof why, "required by law '%s'", law);
+      missing(L, m, key, why);
+    }
+  }
+  bool applies_clr = !law_ok || ((CLEARANCE_LAWS | LAW_BIT(GR_BEARING_BALL)) & bit) != 0;
+  bool applies_ball = !law_ok || b->law == GR_BEARING_BALL;
+  bool applies_k = !law_ok || (CLEARANCE_LAWS & bit) != 0;
+  if (applies_clr)
+    gr__get_num(m, "clearance", &b->clearance);
+  if (applies_k) {
+    gr__got kg = gr__get_num(m, "contact_stiffness", &b->contact_stiffness);
+    if (kg == GR__GOT_NONE && law_ok) {
+      b->contact_stiffness = b->kxx;
+      if (kxx_ok && !(b->kxx > 0.0) && !gr__map_suggested(m, "contact_stiffness"))
+        missing(L, m, "contact_stiffness",
+                "its default is the bearing's kxx, which is 0 here; a clearance law needs a contact "
+                "stiffness > 0");
+    }
+  }
+  if (!applies_ball)
+    return;
+  long nb = 0;
+  if (gr__get_int(m, "balls", &nb) == GR__GOT_OK)
+    b->n_balls = (int)nb;
+  bool d_ok = gr__get_num(m, "ball_diameter", &b->ball_diameter) == GR__GOT_OK;
+  bool dm_ok = gr__get_num(m, "pitch_diameter", &b->pitch_diameter) == GR__GOT_OK;
+  gr__get_num(m, "contact_angle", &b->contact_angle);
+  gr__get_num(m, "hertz_constant", &b->hertz_constant);
+  if (d_ok && dm_ok && !(b->pitch_diameter > b->ball_diameter)) {
+    gr__path_key(kpath, m->path, "pitch_diameter");
+    gr__report(&L->c, gr__map_value(m, "pitch_diameter"), kpath, gr__map_text(m, "pitch_diameter"),
+               "must be larger than ball_diameter (%s): the ball centres lie on the pitch circle",
+               gr__map_text(m, "ball_diameter"));
+  }
+}
+
 static void parse_bearings(loader_t *L, const gr__ynode *node, const char *path) {
   gr_system_t *sys = L->sys;
   size_t n = gr__list_open(&L->c, node, path, false);
@@ -666,7 +800,7 @@ static void parse_bearings(loader_t *L, const gr__ynode *node, const char *path)
     check_unique(L, &m, path, sys->bearings, sizeof *b, i, &sys->bearings[0].src, sizeof *b);
     parse_placement(L, &m, &b->shaft, &b->position);
     int law = 0;
-    gr__get_enum(&m, "law", &law);
+    bool law_ok = gr__get_enum(&m, "law", &law) != GR__GOT_BAD;
     b->law = (gr_bearing_law)law;
 
     /* The isotropic shorthands and the per-direction keys must not both be given: which one wins
@@ -675,9 +809,13 @@ static void parse_bearings(loader_t *L, const gr__ynode *node, const char *path)
       const char *shorthand, *xx, *yy;
     } pairs[] = {{"stiffness", "kxx", "kyy"}, {"damping", "cxx", "cyy"}};
     double *targets[2][2] = {{&b->kxx, &b->kyy}, {&b->cxx, &b->cyy}};
+    bool kxx_ok = true; /* kxx (the default contact stiffness) is not in error */
     for (size_t k = 0; k < 2; k++) {
       double v = 0.0;
-      bool has_short = gr__get_num(&m, pairs[k].shorthand, &v) == GR__GOT_OK;
+      gr__got short_got = gr__get_num(&m, pairs[k].shorthand, &v);
+      bool has_short = short_got == GR__GOT_OK;
+      if (k == 0 && short_got == GR__GOT_BAD)
+        kxx_ok = false;
       if (has_short)
         *targets[k][0] = *targets[k][1] = v;
       const char *dirs[2] = {pairs[k].xx, pairs[k].yy};
@@ -689,9 +827,12 @@ static void parse_bearings(loader_t *L, const gr__ynode *node, const char *path)
           gr__report(&L->c, gr__map_value(&m, dirs[d]), kpath, gr__map_text(&m, dirs[d]),
                      "give either %s (sets %s = %s) or %s/%s, not both", pairs[k].shorthand, pairs[k].xx,
                      pairs[k].yy, pairs[k].xx, pairs[k].yy);
+          if (k == 0 && d == 0)
+            kxx_ok = false;
           continue;
         }
-        gr__get_num(&m, dirs[d], targets[k][d]);
+        if (gr__get_num(&m, dirs[d], targets[k][d]) == GR__GOT_BAD && k == 0 && d == 0)
+          kxx_ok = false;
       }
     }
     gr__get_num(&m, "kxy", &b->kxy);
@@ -704,6 +845,7 @@ static void parse_bearings(loader_t *L, const gr__ynode *node, const char *path)
     gr__get_num(&m, "tilting_damping", &b->ctilt);
     gr__get_num(&m, "torsional_stiffness", &b->ktorsion);
     gr__get_num(&m, "torsional_damping", &b->ctorsion);
+    parse_bearing_law(L, &m, b, law_ok, kxx_ok);
   }
 }
 
@@ -764,6 +906,81 @@ static void check_mesh_pair(loader_t *L, gr__map *m, const gr_mesh_t *me, bool c
   }
 }
 
+/* A Fourier series' harmonics: a list whose item n (from 1) is {cos: a_n, sin: b_n}. */
+static size_t parse_harmonics(loader_t *L, const gr__ynode *node, const char *path, const gr__keydef *defs,
+                              size_t n_defs, double *cos_n, double *sin_n) {
+  size_t n = gr__list_open(&L->c, node, path, false);
+  if (n > GR_MAX_HARMONICS) {
+    char ipath[GR__PATH_LEN];
+    gr__path_index(ipath, path, GR_MAX_HARMONICS);
+    gr__report(&L->c, node->kids[GR_MAX_HARMONICS], ipath, NULL,
+               "too many harmonics: at most %d are allowed (this list has %zu)", GR_MAX_HARMONICS, n);
+    n = GR_MAX_HARMONICS;
+  }
+  for (size_t i = 0; i < n; i++) {
+    char ipath[GR__PATH_LEN];
+    gr__path_index(ipath, path, i);
+    gr__map hm;
+    if (!gr__map_open(&hm, &L->c, node->kids[i], ipath, defs, n_defs))
+      continue;
+    gr__get_num(&hm, "cos", &cos_n[i]);
+    gr__get_num(&hm, "sin", &sin_n[i]);
+  }
+  return n;
+}
+
+/* What a mesh says about k_m(t), c_m, backlash and transmission error. */
+static void parse_mesh_dynamics(loader_t *L, gr__map *m, gr_mesh_t *me) {
+  char kpath[GR__PATH_LEN];
+  int model = 0;
+  gr__got model_got = gr__get_enum(m, "stiffness_model", &model);
+  me->stiffness_model = (gr_mesh_stiffness_model)model;
+  if (me->stiffness_model == GR_MESH_STIFFNESS_ISO6336) {
+    static const char *const derived[] = {"stiffness", "stiffness_harmonics"};
+    for (size_t k = 0; k < N_OF(derived); k++) {
+      if (!gr__map_has(m, derived[k]))
+        continue;
+      gr__path_key(kpath, m->path, derived[k]);
+      gr__report(
+          &L->c, gr__map_key_node(m, derived[k]), kpath, NULL,
+          "'%s' must not be given with stiffness_model: iso6336 (it is derived from the gear geometry)",
+          derived[k]);
+    }
+  } else {
+    gr__get_num(m, "stiffness", &me->stiffness);
+    if (model_got != GR__GOT_BAD && !gr__map_has(m, "stiffness") && !gr__map_suggested(m, "stiffness")) {
+      gr__path_key(kpath, m->path, "stiffness");
+      gr__report(&L->c, m->node, kpath, NULL,
+                 "missing required key 'stiffness' (or give stiffness_model: iso6336 to derive it)");
+    }
+    gr__path_key(kpath, m->path, "stiffness_harmonics");
+    me->n_harmonics =
+        parse_harmonics(L, gr__map_value(m, "stiffness_harmonics"), kpath, stiffness_harmonic_keys,
+                        N_OF(stiffness_harmonic_keys), me->stiffness_cos, me->stiffness_sin);
+  }
+
+  me->damping_ratio = 0.1;
+  me->damping_given = gr__get_num(m, "damping", &me->damping) == GR__GOT_OK;
+  gr__get_num(m, "damping_ratio", &me->damping_ratio);
+  if (gr__map_has(m, "damping") && gr__map_has(m, "damping_ratio")) {
+    gr__path_key(kpath, m->path, "damping_ratio");
+    gr__report(&L->c, gr__map_value(m, "damping_ratio"), kpath, gr__map_text(m, "damping_ratio"),
+               "give damping or damping_ratio, not both (damping is %s)", gr__map_text(m, "damping"));
+  }
+  gr__get_num(m, "backlash", &me->backlash);
+
+  const gr__ynode *te = gr__map_value(m, "transmission_error");
+  gr__map tm;
+  gr__path_key(kpath, m->path, "transmission_error");
+  if (te && gr__map_open(&tm, &L->c, te, kpath, te_keys, N_OF(te_keys))) {
+    gr__get_num(&tm, "mean", &me->te_mean);
+    char hpath[GR__PATH_LEN];
+    gr__path_key(hpath, kpath, "harmonics");
+    me->n_te = parse_harmonics(L, gr__map_value(&tm, "harmonics"), hpath, te_harmonic_keys,
+                               N_OF(te_harmonic_keys), me->te_cos, me->te_sin);
+  }
+}
+
 static void parse_meshes(loader_t *L, const gr__ynode *node, const char *path) {
   gr_system_t *sys = L->sys;
   size_t n = gr__list_open(&L->c, node, path, false);
@@ -778,6 +995,7 @@ static void parse_meshes(loader_t *L, const gr__ynode *node, const char *path) {
     gr__path_index(ipath, path, i);
     gr__map m;
     snprintf(me->name, sizeof me->name, "mesh%zu", i + 1);
+    me->damping_ratio = 0.1;
     set_src(L, &me->src, node->kids[i]);
     if (!gr__map_open(&m, &L->c, node->kids[i], ipath, mesh_keys, N_OF(mesh_keys)))
       continue;
@@ -788,8 +1006,7 @@ static void parse_meshes(loader_t *L, const gr__ynode *node, const char *path) {
     bool ok2 = resolve(L, &m, "driven", "gear", sys->gears, sys->n_gears, sizeof *sys->gears, &me->gear2) ==
                GR__GOT_OK;
     gr__get_num(&m, "position_angle", &me->position_angle);
-    gr__get_num(&m, "stiffness", &me->stiffness);
-    gr__get_num(&m, "damping", &me->damping);
+    parse_mesh_dynamics(L, &m, me);
     double cd = 0.0;
     bool cd_given = gr__get_num(&m, "center_distance", &cd) == GR__GOT_OK;
     L->mesh_ok[i] = ok1 && ok2;
@@ -886,6 +1103,34 @@ static void parse_model(loader_t *L, const gr__ynode *node, const char *path) {
   double g = 9.81;
   if (gr__get_num(&m, "gravity", &g) == GR__GOT_OK)
     o->gravity[1] = -g;
+}
+
+static void parse_solver(loader_t *L, const gr__ynode *node, const char *path) {
+  gr_solver_options_t *o = &L->sys->solver;
+  gr__map m;
+  if (!node || !gr__map_open(&m, &L->c, node, path, solver_keys, N_OF(solver_keys)))
+    return;
+  int kind = 0;
+  if (gr__get_enum(&m, "method", &kind) == GR__GOT_OK)
+    o->kind = (gr_solver_kind)kind;
+  gr__get_num(&m, "step", &o->step);
+  gr__get_num(&m, "rtol", &o->rtol);
+  gr__get_num(&m, "atol", &o->atol);
+  gr__get_int(&m, "max_steps", &o->max_steps);
+  gr__get_bool(&m, "allow_unstable_step", &o->allow_unstable_step);
+}
+
+static void parse_simulate(loader_t *L, const gr__ynode *node, const char *path) {
+  gr_simulate_options_t *o = &L->sys->simulate;
+  gr__map m;
+  set_src(L, &o->src, node);
+  if (!node || !gr__map_open(&m, &L->c, node, path, simulate_keys, N_OF(simulate_keys)))
+    return;
+  gr__get_num(&m, "transient_revs", &o->transient_revs);
+  gr__get_num(&m, "revs", &o->revs);
+  long spr = 0;
+  if (gr__get_int(&m, "samples_per_rev", &spr) == GR__GOT_OK)
+    o->samples_per_rev = (int)spr;
 }
 
 static void parse_reference(loader_t *L, const gr__ynode *node, const char *path) {
@@ -1007,6 +1252,8 @@ static void walk(loader_t *L, const gr__ynode *root) {
   parse_torque(L, gr__map_value(&top, "load"), "load", false, load_default, &sys->load);
 
   parse_model(L, gr__map_value(&top, "model"), "model");
+  parse_solver(L, gr__map_value(&top, "solver"), "solver");
+  parse_simulate(L, gr__map_value(&top, "simulate"), "simulate");
   parse_reference(L, gr__map_value(&top, "reference"), "reference");
 }
 
@@ -1016,6 +1263,15 @@ static void init_defaults(gr_system_t *sys) {
   sys->options.rotary_inertia = true;
   sys->options.gyroscopic = true;
   sys->options.gravity[1] = -9.81;
+  sys->solver.kind = GR_SOLVER_ARKODE_IMEX;
+  sys->solver.step = 0.0; /* the solver's own default */
+  sys->solver.rtol = 1e-6;
+  sys->solver.atol = 1e-12;
+  sys->solver.max_steps = 0; /* the solver's own default */
+  sys->solver.allow_unstable_step = false;
+  sys->simulate.transient_revs = 200.0;
+  sys->simulate.revs = 100.0;
+  sys->simulate.samples_per_rev = 64;
   for (size_t i = 0; i < N_OF(sys->reference_shaft_stiffness); i++)
     sys->reference_shaft_stiffness[i] = NAN;
 }

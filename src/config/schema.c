@@ -197,7 +197,7 @@ static const char *closest_key(const gr__keydef *defs, size_t n_defs, const char
 }
 
 /* A misspelt required key is reported once, as "unknown key; did you mean", not again as missing. */
-static bool suggested(const gr__map *m, const char *key) {
+bool gr__map_suggested(const gr__map *m, const char *key) {
   const gr__ynode *node = m->node;
   if (!node || node->kind != GR__Y_MAP)
     return false;
@@ -259,7 +259,7 @@ bool gr__map_open(gr__map *m, gr__ctx *c, const gr__ynode *node, const char *pat
       gr__report(c, k, kpath, NULL, "unknown key (allowed: %s)", allowed);
   }
   for (size_t d = 0; d < n_defs; d++) {
-    if (!(defs[d].flags & GR__REQ) || gr__map_value(m, defs[d].key) || suggested(m, defs[d].key))
+    if (!(defs[d].flags & GR__REQ) || gr__map_value(m, defs[d].key) || gr__map_suggested(m, defs[d].key))
       continue;
     gr__path_key(kpath, path, defs[d].key);
     gr__report(c, node, kpath, NULL, "missing required key '%s'", defs[d].key);
@@ -456,13 +456,36 @@ gr__got gr__get_enum(gr__map *m, const char *key, int *out) {
   gr__got g = scalar_of(m, key, &def, &node, path);
   if (g != GR__GOT_OK)
     return g;
-  for (int i = 0; def->options[i]; i++)
-    if (strcmp(def->options[i], node->text) == 0) {
+  size_t best = (size_t)-1, tlen = strlen(node->text);
+  const char *suggest = NULL;
+  char prefixed[256] = "";
+  size_t n_prefixed = 0, o = 0;
+  for (int i = 0; def->options[i]; i++) {
+    const char *opt = def->options[i];
+    if (strcmp(opt, node->text) == 0) {
       *out = i;
       return GR__GOT_OK;
     }
-  gr__report(m->c, node, path, gr__show(node, buf, sizeof buf), "expected %s",
-             kind_text(def, kbuf, sizeof kbuf));
+    size_t d = gr__edit_distance(node->text, opt);
+    if (d < best) {
+      best = d;
+      suggest = opt;
+    }
+    /* "cvode" for "cvode-bdf", "clearance" for "clearance-axes" / "clearance-radial". */
+    size_t olen = strlen(opt), common = tlen < olen ? tlen : olen;
+    if (common >= 3 && strncmp(opt, node->text, common) == 0 && o < sizeof prefixed) {
+      o += (size_t)snprintf(prefixed + o, sizeof prefixed - o, "%s'%s'", n_prefixed ? " or " : "", opt);
+      n_prefixed++;
+    }
+  }
+  char hint[300] = "";
+  if (n_prefixed > 0)
+    snprintf(hint, sizeof hint, "; did you mean %s?", prefixed);
+  /* The same closeness rule as for keys: a typo, not a different word. */
+  else if (suggest && (best <= 2 || best * 3 <= tlen))
+    snprintf(hint, sizeof hint, "; did you mean '%s'?", suggest);
+  gr__report(m->c, node, path, gr__show(node, buf, sizeof buf), "expected %s%s",
+             kind_text(def, kbuf, sizeof kbuf), hint);
   return GR__GOT_BAD;
 }
 

@@ -97,6 +97,9 @@ const gr__ynode *gr__map_key_node(const gr__map *m, const char *key);
 bool gr__map_has(const gr__map *m, const char *key);
 /* The value's position, or the mapping's when the key is absent. */
 const gr__ynode *gr__map_at(const gr__map *m, const char *key);
+/* Whether an unknown key of the mapping was reported with "did you mean '<key>'": a key that is
+ * required only in some cases (checked by hand) is then not reported again as missing. */
+bool gr__map_suggested(const gr__map *m, const char *key);
 /* The scalar text of a key, "?" when absent or not a scalar. */
 const char *gr__map_text(const gr__map *m, const char *key);
 

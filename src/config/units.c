@@ -101,6 +101,9 @@ static const unit_def units[] = {
     {"us", GR_Q_TIME, 1e-6},
 
     {"1/s", GR_Q_INVERSE_TIME, 1.0},
+
+    {"N/m^1.5", GR_Q_HERTZ, 1.0},
+    {"N/mm^1.5", GR_Q_HERTZ, 3.1622776601683793e4}, /* (1e-3 m)^-1.5 = 10^4.5 */
 };
 
 #define N_UNITS (sizeof units / sizeof units[0])
@@ -131,6 +134,7 @@ static const struct {
     [GR_Q_ACCELERATION] = {"acceleration (m/s^2)", "an acceleration", "m/s^2"},
     [GR_Q_TIME] = {"time (s)", "a time", "s, ms, us"},
     [GR_Q_INVERSE_TIME] = {"inverse time (1/s)", "an inverse time", "1/s"},
+    [GR_Q_HERTZ] = {"Hertz contact constant (N/m^1.5)", "a Hertz contact constant", "N/m^1.5, N/mm^1.5"},
 };
 
 const char *gr_quantity_name(gr_quantity q) {

@@ -19,6 +19,21 @@
 /* A track is continued only by a mode at least this similar; below it the track has left the
  * candidates (NaN at that speed) rather than jumping to an unrelated mode. */
 #define GR_TRACK_MAC_MIN 0.05
+/* Eigenvalues within this (relative) of each other form a cluster, whose eigenvectors LAPACK may
+ * return as any mixture: for a gap g its vectors are mixed by about eps ||A|| / g (~ eps omega_max / g
+ * after balancing), so outside clusters the mixing stays below 2e-16 * 1e5 / 1e-6 = 2e-5 even when
+ * the top mode of the model is 1e5 times the tracked one (MAC >= 1 - 4e-10), while inside one the
+ * frequency given to a re-based shape is off by at most the gap, 1e-6 relative: far below any grid
+ * step or model accuracy. Veerings narrower than that are crossings for any practical purpose. */
+#define GR_CLUSTER_TOL 1e-6
+/* Larger clusters (highly symmetric models) are left as LAPACK returns them. */
+#define GR_CLUSTER_MAX 8
+/* A track takes part in a cluster when at least this share of its last shape lies in the
+ * cluster's span (a mode of the cluster has ~1, any other ~0). */
+#define GR_CLUSTER_SHARE_MIN 0.5
+/* A re-based shape takes the eigenvalue of the LAPACK vector that makes up at least this share of
+ * it (vectors well resolved); otherwise the eigenvalue nearest its predicted frequency. */
+#define GR_CLUSTER_WEIGHT_MIN 0.9
 
 typedef struct {
   double mac, df;
@@ -211,9 +226,265 @@ static void solve_chunk(worker_t *workers, size_t n_workers, size_t start, size_
   }
 }
 
-/* Greedy maximum-MAC assignment of tracks to this speed's candidates; frequency proximity only
- * breaks exact ties. */
-static void assign(const gr_modes_t *modes, size_t n_rb, const double complex *ref, const double *f_prev,
+static double complex dotc(const double complex *a, const double complex *b, size_t n) {
+  double complex s = 0.0;
+  for (size_t i = 0; i < n; i++)
+    s += conj(a[i]) * b[i];
+  return s;
+}
+
+static double norm2(const double complex *a, size_t n) {
+  double s = 0.0;
+  for (size_t i = 0; i < n; i++)
+    s += creal(a[i]) * creal(a[i]) + cimag(a[i]) * cimag(a[i]);
+  return s;
+}
+
+typedef struct {
+  double key;
+  size_t a, b;
+} rank_t;
+
+static int cmp_rank(const void *pa, const void *pb) {
+  const rank_t *x = pa, *y = pb;
+  if (x->key != y->key)
+    return x->key > y->key ? -1 : 1;
+  if (x->a != y->a)
+    return x->a < y->a ? -1 : 1;
+  return x->b < y->b ? -1 : (x->b > y->b);
+}
+
+typedef struct {
+  gr__modal_ctx_t *ctx;
+  size_t n, n_rb, n_tracks;
+  const double complex *ref; /* n x n_tracks: every track's last shape */
+  const double *f_pred;      /* every track's predicted frequency here */
+  double complex *q;         /* n x GR_CLUSTER_MAX scratch */
+  double complex *u;         /* n x GR_CLUSTER_MAX scratch */
+} rebase_t;
+
+/* One cluster: candidates [c0, c0 + k). Its span is what LAPACK determines; within it, the shapes
+ * become the orthonormal combinations closest to the last shapes of the tracks that lie in it
+ * (Loewdin / polar factor of their projections P: U = P (P^H P)^-1/2, which depends on the span only,
+ * not on the basis LAPACK picked), the rest of the span an orthonormal complement. Each new shape
+ * then takes one of the cluster's eigenvalues (see GR_CLUSTER_WEIGHT_MIN). */
+static void rebase_cluster(const rebase_t *w, gr_modes_t *modes, size_t c0, size_t k) {
+  enum { K = GR_CLUSTER_MAX };
+  size_t n = w->n;
+  double complex *q = w->q, *u = w->u;
+  double complex R[K][K] = {{0}};
+  /* V = Q R by Gram-Schmidt, twice (reorthogonalisation) */
+  for (size_t i = 0; i < k; i++) {
+    const double complex *v = modes->shapes + (w->n_rb + c0 + i) * n;
+    double complex *qi = q + i * n;
+    memcpy(qi, v, n * sizeof *qi);
+    double v2 = norm2(v, n);
+    for (int pass = 0; pass < 2; pass++)
+      for (size_t l = 0; l < i; l++) {
+        double complex h = dotc(q + l * n, qi, n);
+        R[l][i] += h;
+        for (size_t r = 0; r < n; r++)
+          qi[r] -= h * q[l * n + r];
+      }
+    double nq = sqrt(norm2(qi, n));
+    if (!(nq > 1e-8 * sqrt(v2)))
+      return; /* (nearly) parallel vectors: a defective eigenvalue, no span to re-base */
+    R[i][i] = nq;
+    for (size_t r = 0; r < n; r++)
+      qi[r] /= nq;
+  }
+  /* the tracks in the span, most contained first */
+  rank_t sel[K + 1];
+  size_t j = 0;
+  double complex a[K][K]; /* a[col][i]: coefficient of Q column i in track col's projection */
+  for (size_t t = 0; t < w->n_tracks; t++) {
+    const double complex *r = w->ref + t * n;
+    double r2 = norm2(r, n), p2 = 0.0;
+    if (!(r2 > 0.0))
+      continue;
+    for (size_t i = 0; i < k; i++) {
+      double complex h = dotc(q + i * n, r, n);
+      p2 += creal(h) * creal(h) + cimag(h) * cimag(h);
+    }
+    if (p2 / r2 < GR_CLUSTER_SHARE_MIN)
+      continue;
+    rank_t e = {p2 / r2, t, 0};
+    size_t pos = j < k ? j++ : k; /* insertion into the k best */
+    sel[pos] = e;
+    while (pos > 0 && cmp_rank(&sel[pos - 1], &sel[pos]) > 0) {
+      rank_t tmp = sel[pos - 1];
+      sel[pos - 1] = sel[pos];
+      sel[pos] = tmp;
+      pos--;
+    }
+  }
+  if (j == 0)
+    return;
+  for (size_t col = 0; col < j; col++)
+    for (size_t i = 0; i < k; i++)
+      a[col][i] = dotc(q + i * n, w->ref + sel[col].a * n, n);
+  /* D (k x k unitary, columns in Q coordinates): the polar factor of the projections, dropping the
+   * least contained track while two project onto (nearly) one direction. */
+  double complex D[K][K]; /* D[col][i] */
+  for (;;) {
+    double complex G[K * K];
+    double mu[K];
+    for (size_t c = 0; c < j; c++)
+      for (size_t r = 0; r < j; r++) {
+        double complex g = 0.0;
+        for (size_t i = 0; i < k; i++)
+          g += conj(a[r][i]) * a[c][i];
+        G[r + c * j] = g;
+      }
+    if (LAPACKE_zheev(LAPACK_COL_MAJOR, 'V', 'U', (lapack_int)j, G, (lapack_int)j, mu) != 0)
+      return;
+    if (mu[0] > 1e-6 * mu[j - 1]) {
+      /* D[:, 0..j) = a Z diag(mu^-1/2) Z^H */
+      for (size_t c = 0; c < j; c++)
+        for (size_t i = 0; i < k; i++) {
+          double complex s = 0.0;
+          for (size_t m = 0; m < j; m++) {
+            double complex zh = 0.0; /* (Z diag(mu^-1/2) Z^H)[m][c] */
+            for (size_t e = 0; e < j; e++)
+              zh += G[m + e * j] * conj(G[c + e * j]) / sqrt(mu[e]);
+            s += a[m][i] * zh;
+          }
+          D[c][i] = s;
+        }
+      break;
+    }
+    if (--j == 0)
+      return;
+  }
+  /* complement: the unit vectors of Q coordinates, the least represented first */
+  bool used[K] = {false};
+  for (size_t c = j; c < k; c++) {
+    size_t best = k;
+    double best_res = -1.0;
+    double complex best_v[K];
+    for (size_t e = 0; e < k; e++) {
+      if (used[e])
+        continue;
+      double complex v[K] = {0};
+      v[e] = 1.0;
+      for (int pass = 0; pass < 2; pass++)
+        for (size_t l = 0; l < c; l++) {
+          double complex h = 0.0;
+          for (size_t i = 0; i < k; i++)
+            h += conj(D[l][i]) * v[i];
+          for (size_t i = 0; i < k; i++)
+            v[i] -= h * D[l][i];
+        }
+      double res = 0.0;
+      for (size_t i = 0; i < k; i++)
+        res += creal(v[i]) * creal(v[i]) + cimag(v[i]) * cimag(v[i]);
+      if (res > best_res) {
+        best_res = res;
+        best = e;
+        memcpy(best_v, v, sizeof best_v);
+      }
+    }
+    used[best] = true;
+    for (size_t i = 0; i < k; i++)
+      D[c][i] = best_v[i] / sqrt(best_res);
+  }
+  /* weights: how much of each new shape each LAPACK vector is (coefficients R^-1 D) */
+  double wgt[K][K];
+  for (size_t c = 0; c < k; c++) {
+    double complex x[K];
+    double sum = 0.0;
+    for (size_t i = k; i-- > 0;) {
+      double complex s = D[c][i];
+      for (size_t l = i + 1; l < k; l++)
+        s -= R[i][l] * x[l];
+      x[i] = s / R[i][i];
+      sum += creal(x[i]) * creal(x[i]) + cimag(x[i]) * cimag(x[i]);
+    }
+    for (size_t i = 0; i < k; i++)
+      wgt[c][i] = sum > 0.0 ? (creal(x[i]) * creal(x[i]) + cimag(x[i]) * cimag(x[i])) / sum : 0.0;
+  }
+  size_t slot_of[K];
+  bool slot_taken[K] = {false}, col_done[K] = {false};
+  rank_t pairs[K * K];
+  size_t np = 0;
+  for (size_t c = 0; c < k; c++)
+    for (size_t i = 0; i < k; i++)
+      if (wgt[c][i] >= GR_CLUSTER_WEIGHT_MIN)
+        pairs[np++] = (rank_t){wgt[c][i], c, i};
+  qsort(pairs, np, sizeof *pairs, cmp_rank);
+  for (size_t p = 0; p < np; p++)
+    if (!col_done[pairs[p].a] && !slot_taken[pairs[p].b]) {
+      slot_of[pairs[p].a] = pairs[p].b;
+      col_done[pairs[p].a] = slot_taken[pairs[p].b] = true;
+    }
+  /* unresolved tracked shapes, lowest predicted frequency first: the free eigenvalue nearest it */
+  rank_t order[K];
+  size_t no = 0;
+  for (size_t c = 0; c < j; c++)
+    if (!col_done[c])
+      order[no++] = (rank_t){-w->f_pred[sel[c].a], c, 0};
+  qsort(order, no, sizeof *order, cmp_rank);
+  for (size_t o = 0; o < no; o++) {
+    size_t c = order[o].a, best = k;
+    double fp = w->f_pred[sel[c].a], bd = INFINITY;
+    for (size_t i = 0; i < k; i++) {
+      double d = fabs(modes->modes[w->n_rb + c0 + i].f_hz - fp);
+      if (!slot_taken[i] && (best == k || d < bd)) {
+        best = i;
+        bd = d;
+      }
+    }
+    slot_of[c] = best;
+    col_done[c] = slot_taken[best] = true;
+  }
+  for (size_t c = 0; c < k; c++)
+    if (!col_done[c])
+      for (size_t i = 0; i < k; i++)
+        if (!slot_taken[i]) {
+          slot_of[c] = i;
+          col_done[c] = slot_taken[i] = true;
+          break;
+        }
+  for (size_t c = 0; c < k; c++) {
+    double complex *uc = u + slot_of[c] * n;
+    for (size_t r = 0; r < n; r++) {
+      double complex s = 0.0;
+      for (size_t i = 0; i < k; i++)
+        s += q[i * n + r] * D[c][i];
+      uc[r] = s;
+    }
+  }
+  for (size_t i = 0; i < k; i++) {
+    gr_mode_t *m = &modes->modes[w->n_rb + c0 + i];
+    double complex *phi = modes->shapes + (w->n_rb + c0 + i) * n;
+    memcpy(phi, u + i * n, n * sizeof *phi);
+    size_t index = m->index;
+    gr__modal_describe(w->ctx, phi, m->lambda, m);
+    m->index = index;
+  }
+}
+
+/* Clusters are runs of candidates (in |lambda| order) each within GR_CLUSTER_TOL of the next. */
+static void rebase_clusters(const rebase_t *w, gr_modes_t *modes) {
+  size_t nc = modes->n_modes - w->n_rb;
+  for (size_t c0 = 0; c0 < nc;) {
+    size_t k = 1;
+    while (c0 + k < nc) {
+      double complex l0 = modes->modes[w->n_rb + c0 + k - 1].lambda,
+                     l1 = modes->modes[w->n_rb + c0 + k].lambda;
+      if (!(cabs(l1 - l0) <= GR_CLUSTER_TOL * fmax(cabs(l0), cabs(l1))))
+        break;
+      k++;
+    }
+    if (k >= 2 && k <= GR_CLUSTER_MAX)
+      rebase_cluster(w, modes, c0, k);
+    c0 += k;
+  }
+}
+
+/* Greedy maximum-MAC assignment of tracks to this speed's candidates; nearness to the frequency
+ * predicted from the last two speeds only breaks exact ties. */
+static void assign(const gr_modes_t *modes, size_t n_rb, const double complex *ref, const double *f_pred,
                    size_t n_tracks, size_t n, pair_t *pairs, bool *taken, long *assigned) {
   size_t nc = modes->n_modes - n_rb, np = 0;
   for (size_t t = 0; t < n_tracks; t++)
@@ -221,7 +492,7 @@ static void assign(const gr_modes_t *modes, size_t n_rb, const double complex *r
       const gr_mode_t *m = &modes->modes[n_rb + c];
       double mac = gr_mac(ref + t * n, modes->shapes + (n_rb + c) * n, n);
       if (mac >= GR_TRACK_MAC_MIN)
-        pairs[np++] = (pair_t){mac, fabs(m->f_hz - f_prev[t]), t, c};
+        pairs[np++] = (pair_t){mac, fabs(m->f_hz - f_pred[t]), t, c};
     }
   qsort(pairs, np, sizeof *pairs, cmp_pair);
   for (size_t c = 0; c < nc; c++)
@@ -278,17 +549,25 @@ gr_status gr_campbell(const gr_model_t *model, const double *speeds, size_t n_sp
   out->whirl = gr_calloc(n_tracks * n_speeds, sizeof *out->whirl, err);
   out->kind = gr_calloc(n_tracks * n_speeds, sizeof *out->kind, err);
   double complex *ref = gr_calloc(n * n_tracks, sizeof *ref, err);
-  double *f_prev = gr_calloc(n_tracks, sizeof *f_prev, err);
+  /* every track's last two recorded frequencies and their speeds, and the extrapolation */
+  double *f_prev = gr_calloc(4 * n_tracks, sizeof *f_prev, err);
+  double *f_pred = gr_calloc(n_tracks, sizeof *f_pred, err);
+  double complex *q = gr_calloc(2 * n * GR_CLUSTER_MAX, sizeof *q, err);
   /* candidates are bounded by the modes there are */
   pair_t *pairs = gr_calloc(n_tracks * 2 * n, sizeof *pairs, err);
   bool *taken = gr_calloc(2 * n, sizeof *taken, err);
   long *assigned = gr_calloc(n_tracks, sizeof *assigned, err);
   if (!results || !status || !errors || !out->speeds || !out->f_hz || !out->zeta || !out->whirl ||
-      !out->kind || !ref || !f_prev || !pairs || !taken || !assigned) {
+      !out->kind || !ref || !f_prev || !f_pred || !q || !pairs || !taken || !assigned) {
     st = GR_E_NOMEM;
     goto done;
   }
   memcpy(out->speeds, speeds, n_speeds * sizeof *speeds);
+  double *f_prev2 = f_prev + n_tracks, *w_prev = f_prev + 2 * n_tracks, *w_prev2 = f_prev + 3 * n_tracks;
+  for (size_t t = 0; t < n_tracks; t++)
+    w_prev[t] = w_prev2[t] = NAN;
+  /* the tracking runs in this thread after each chunk's solves: worker 0's scratch is free */
+  rebase_t rb = {&workers[0].ctx, n, n_rb, n_tracks, ref, f_pred, q, q + n * GR_CLUSTER_MAX};
   for (size_t w = 0; w < n_workers; w++) {
     workers[w].speeds = speeds;
     workers[w].n_low = n_tracks;
@@ -320,7 +599,14 @@ gr_status gr_campbell(const gr_model_t *model, const double *speeds, size_t n_sp
         for (size_t t = 0; t < out->n_tracks; t++)
           assigned[t] = (long)t;
       } else {
-        assign(modes, n_rb, ref, f_prev, out->n_tracks, n, pairs, taken, assigned);
+        for (size_t t = 0; t < out->n_tracks; t++) {
+          f_pred[t] = f_prev[t];
+          if (isfinite(w_prev2[t]) && w_prev[t] > w_prev2[t])
+            f_pred[t] += (f_prev[t] - f_prev2[t]) * (speeds[s] - w_prev[t]) / (w_prev[t] - w_prev2[t]);
+        }
+        rb.n_tracks = out->n_tracks;
+        rebase_clusters(&rb, modes);
+        assign(modes, n_rb, ref, f_pred, out->n_tracks, n, pairs, taken, assigned);
       }
       for (size_t t = 0; t < out->n_tracks; t++) {
         if (assigned[t] < 0) {
@@ -330,7 +616,10 @@ gr_status gr_campbell(const gr_model_t *model, const double *speeds, size_t n_sp
         size_t c = n_rb + (size_t)assigned[t];
         record(out, t, s, &modes->modes[c]);
         memcpy(ref + t * n, modes->shapes + c * n, n * sizeof *ref);
+        f_prev2[t] = f_prev[t];
+        w_prev2[t] = w_prev[t];
         f_prev[t] = modes->modes[c].f_hz;
+        w_prev[t] = speeds[s];
       }
     }
     for (size_t s = start; s < end; s++)
@@ -344,6 +633,8 @@ done:
   free(errors);
   free(ref);
   free(f_prev);
+  free(f_pred);
+  free(q);
   free(pairs);
   free(taken);
   free(assigned);

@@ -37,6 +37,14 @@
 #define GR_WHIRL_PLANAR_TOL 1e-3
 /* Two complex eigenvalues this close (relative) span one eigenspace. */
 #define GR_DEGENERATE_TOL 1e-8
+/* Largest accepted backward error of a computed eigenpair (see backward_error). Measured: at most
+ * 4e-15 over 0-8000 rpm on every example study, 5e-13 on the hand-built test models. A wrong
+ * eigenvalue gives about |lambda_wrong^2 - lambda_true^2| / (|lambda|^2 + ||M^-1 K||), 7e-2 in the
+ * case that prompted the check: under valgrind, which emulates x87 at 64-bit precision, OpenBLAS's
+ * x87 dnrm2 kernel underflows on entries below ~1e-154, so dhseqr on the balanced state matrix of
+ * the gyroscopic disk returned 1023.87 rad/s instead of 739.28 at 487.5 rad/s (and dhsein failed to
+ * converge there). The unbalanced retry is exact. */
+#define GR_BACKWARD_ERROR_MAX 1e-9
 /* Partial solves (Campbell): candidates beyond the n_low lowest non-rigid modes. */
 #define GR_EXTRA_MODES 4
 #define GR_WN_RATIO    1.5
@@ -258,6 +266,13 @@ static gr_status alloc_workspace(gr__modal_ctx_t *ctx, gr_error_t *err) {
   lwork = lmax(lwork, query(LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'V', lns, ctx->A, lns, ctx->wr, ctx->wi,
                                                NULL, 1, ctx->vr, lns, &q, -1),
                             q));
+  double abnrm = 0.0;
+  lapack_int ilo = 1, ihi = lns;
+  lwork =
+      lmax(lwork, query(LAPACKE_dgeevx_work(LAPACK_COL_MAJOR, 'B', 'N', 'V', 'N', lns, ctx->A, lns, ctx->wr,
+                                            ctx->wi, NULL, 1, ctx->vr, lns, &ilo, &ihi, ctx->scale, &abnrm,
+                                            ctx->wr_copy, ctx->tau, &q, -1, ctx->ifail),
+                        q));
   lwork = lmax(lwork,
                query(LAPACKE_dgehrd_work(LAPACK_COL_MAJOR, lns, 1, lns, ctx->A, lns, ctx->tau, &q, -1), q));
   lwork = lmax(lwork, query(LAPACKE_dhseqr_work(LAPACK_COL_MAJOR, 'E', 'N', lns, 1, lns, ctx->T, lns, ctx->wr,
@@ -318,6 +333,13 @@ gr_status gr__modal_ctx_init(gr__modal_ctx_t *ctx, const gr_model_t *model, gr_e
   }
   free(chol);
   chol = NULL;
+  double *norms[3] = {&ctx->norm_k, &ctx->norm_c, &ctx->norm_g};
+  for (size_t b = 0; b < 3; b++) {
+    double sum = 0.0;
+    for (size_t i = 0; i < n * n; i++)
+      sum += ctx->minv[b * n * n + i] * ctx->minv[b * n * n + i];
+    *norms[b] = sqrt(sum);
+  }
 
   st = rigid_subspace(ctx, err);
   if (st == GR_OK)
@@ -340,6 +362,9 @@ gr_status gr__modal_ctx_share(gr__modal_ctx_t *dst, const gr__modal_ctx_t *src, 
   dst->n = src->n;
   dst->ns = src->ns;
   dst->minv = src->minv;
+  dst->norm_k = src->norm_k;
+  dst->norm_c = src->norm_c;
+  dst->norm_g = src->norm_g;
   dst->n_rb = src->n_rb;
   dst->rigid = src->rigid;
   dst->stations = src->stations;
@@ -614,13 +639,13 @@ static void fill_mode_numbers(gr_mode_t *m, double complex lambda) {
 
 /* Eigenvalues by Hessenberg QR, eigenvectors of the lowest non-rigid ones only by inverse
  * iteration. Returns 1 (not an error) when inverse iteration fails, so the caller falls back. */
-static int partial_eigen(gr__modal_ctx_t *ctx, double speed, size_t n_low, cand_t *cand, size_t *first,
-                         size_t *count, gr_error_t *err, gr_status *st) {
+static int partial_eigen(gr__modal_ctx_t *ctx, double speed, size_t n_low, char balance, cand_t *cand,
+                         size_t *first, size_t *count, gr_error_t *err, gr_status *st) {
   size_t ns = ctx->ns;
   lapack_int lns = (lapack_int)ns, ilo = 1, ihi = lns, info;
   *st = GR_OK;
   build_state(ctx, speed);
-  info = LAPACKE_dgebal_work(LAPACK_COL_MAJOR, 'B', lns, ctx->A, lns, &ilo, &ihi, ctx->scale);
+  info = LAPACKE_dgebal_work(LAPACK_COL_MAJOR, balance, lns, ctx->A, lns, &ilo, &ihi, ctx->scale);
   if (info == 0)
     info = LAPACKE_dgehrd_work(LAPACK_COL_MAJOR, lns, ilo, ihi, ctx->A, lns, ctx->tau, ctx->work, ctx->lwork);
   if (info != 0) {
@@ -671,7 +696,7 @@ static int partial_eigen(gr__modal_ctx_t *ctx, double speed, size_t n_low, cand_
     info = LAPACKE_dormhr_work(LAPACK_COL_MAJOR, 'L', 'N', lns, (lapack_int)cols, ilo, ihi, ctx->A, lns,
                                ctx->tau, ctx->vr, lns, ctx->work, ctx->lwork);
     if (info == 0)
-      info = LAPACKE_dgebak_work(LAPACK_COL_MAJOR, 'B', 'R', lns, ilo, ihi, ctx->scale, (lapack_int)cols,
+      info = LAPACKE_dgebak_work(LAPACK_COL_MAJOR, balance, 'R', lns, ilo, ihi, ctx->scale, (lapack_int)cols,
                                  ctx->vr, lns);
     if (info != 0)
       return 1;
@@ -683,12 +708,16 @@ static int partial_eigen(gr__modal_ctx_t *ctx, double speed, size_t n_low, cand_
   return 0;
 }
 
-static gr_status full_eigen(gr__modal_ctx_t *ctx, double speed, cand_t *cand, size_t *first, size_t *count,
-                            gr_error_t *err) {
-  lapack_int lns = (lapack_int)ctx->ns;
+/* Every eigenpair through dgeevx (balance 'B' is what dgeev does). */
+static gr_status full_eigen(gr__modal_ctx_t *ctx, double speed, char balance, cand_t *cand, size_t *first,
+                            size_t *count, gr_error_t *err) {
+  lapack_int lns = (lapack_int)ctx->ns, ilo = 1, ihi = lns;
+  double abnrm = 0.0;
   build_state(ctx, speed);
-  lapack_int info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'V', lns, ctx->A, lns, ctx->wr, ctx->wi, NULL,
-                                       1, ctx->vr, lns, ctx->work, ctx->lwork);
+  /* sense 'N': the condition-number arrays and iwork are not referenced */
+  lapack_int info = LAPACKE_dgeevx_work(LAPACK_COL_MAJOR, balance, 'N', 'V', 'N', lns, ctx->A, lns, ctx->wr,
+                                        ctx->wi, NULL, 1, ctx->vr, lns, &ilo, &ihi, ctx->scale, &abnrm,
+                                        ctx->wr_copy, ctx->tau, ctx->work, ctx->lwork, ctx->ifail);
   if (info != 0)
     return gr_error_add(err, GR_E_NUMERIC,
                         "modal: eigenvalue solve failed at %.6g rpm (LAPACK dgeev info %d)", rpm(speed),
@@ -698,6 +727,47 @@ static gr_status full_eigen(gr__modal_ctx_t *ctx, double speed, cand_t *cand, si
   *first = k0;
   *count = m_all - k0;
   return GR_OK;
+}
+
+/* Largest normwise backward error of the computed pairs as roots of the quadratic problem
+ *   (lambda^2 + lambda (M^-1 C + W M^-1 G) + M^-1 K) phi = 0,
+ *   eta = ||residual|| / ((|lambda|^2 + |lambda| ||M^-1 C + W M^-1 G|| + ||M^-1 K||) ||phi||)
+ * (Tisseur 2000), phi the displacement half of the state vector, Frobenius norms (the damping one
+ * bounded by the triangle inequality). Independent of any balancing, so one scale for all paths. */
+static double backward_error(gr__modal_ctx_t *ctx, double speed, const cand_t *cand, size_t count) {
+  size_t n = ctx->n, ns = ctx->ns;
+  const double *mk = ctx->minv, *mc = ctx->minv + n * n, *mg = ctx->minv + 2 * n * n;
+  double complex *r = ctx->mphi;
+  double worst = 0.0;
+  for (size_t k = 0; k < count; k++) {
+    const cand_t *c = &cand[k];
+    const double *re = ctx->vr + c->col * ns, *im = c->complex_ ? re + ns : NULL;
+    double complex l = c->lambda;
+    double pp = 0.0;
+    for (size_t i = 0; i < n; i++) {
+      double complex p = im ? CMPLX(re[i], im[i]) : re[i];
+      r[i] = l * l * p;
+      pp += creal(p) * creal(p) + cimag(p) * cimag(p);
+    }
+    for (size_t j = 0; j < n; j++) {
+      double complex p = im ? CMPLX(re[j], im[j]) : re[j];
+      if (p == 0.0)
+        continue;
+      double complex lp = l * p;
+      const double *ck = mk + j * n, *cc = mc + j * n, *cg = mg + j * n;
+      for (size_t i = 0; i < n; i++)
+        r[i] += ck[i] * p + (cc[i] + speed * cg[i]) * lp;
+    }
+    double rr = 0.0;
+    for (size_t i = 0; i < n; i++)
+      rr += creal(r[i]) * creal(r[i]) + cimag(r[i]) * cimag(r[i]);
+    double al = cabs(l);
+    double scale = (al * al + al * (ctx->norm_c + fabs(speed) * ctx->norm_g) + ctx->norm_k) * sqrt(pp);
+    double eta = scale > 0.0 ? sqrt(rr) / scale : (rr > 0.0 ? INFINITY : 0.0);
+    if (!(eta <= worst)) /* NaN counts as the worst */
+      worst = isnan(eta) ? INFINITY : eta;
+  }
+  return worst;
 }
 
 gr_status gr__modal_ctx_solve(gr__modal_ctx_t *ctx, double speed, size_t n_low, gr_modes_t *out,
@@ -711,9 +781,19 @@ gr_status gr__modal_ctx_solve(gr__modal_ctx_t *ctx, double speed, size_t n_low, 
     return GR_E_NOMEM;
   size_t first = 0, count = 0;
   gr_status st = GR_OK;
-  if (n_low == 0 || partial_eigen(ctx, speed, n_low, cand, &first, &count, err, &st) != 0) {
+  /* Balanced first (the accurate path); every pair is checked, and a solve whose pairs are not
+   * eigenpairs of the model is redone without scaling (permutations only), then by dgeevx the same
+   * two ways; if none passes, the last is kept (no error: the check guards against faulty
+   * arithmetic, not against the model). */
+  static const char balance[2] = {'B', 'P'};
+  bool verified = false;
+  for (size_t a = 0; n_low > 0 && a < 2 && !verified && st == GR_OK; a++)
+    if (partial_eigen(ctx, speed, n_low, balance[a], cand, &first, &count, err, &st) == 0 && st == GR_OK)
+      verified = backward_error(ctx, speed, cand + first, count) <= GR_BACKWARD_ERROR_MAX;
+  for (size_t a = 0; !verified && a < 2 && st == GR_OK; a++) {
+    st = full_eigen(ctx, speed, balance[a], cand, &first, &count, err);
     if (st == GR_OK)
-      st = full_eigen(ctx, speed, cand, &first, &count, err);
+      verified = backward_error(ctx, speed, cand + first, count) <= GR_BACKWARD_ERROR_MAX;
   }
   if (st != GR_OK) {
     free(cand);
@@ -768,6 +848,15 @@ gr_status gr__modal_ctx_solve(gr__modal_ctx_t *ctx, double speed, size_t n_low, 
   }
   free(cand);
   return GR_OK;
+}
+
+void gr__modal_describe(gr__modal_ctx_t *ctx, double complex *phi, double complex lambda, gr_mode_t *m) {
+  normalise(phi, ctx->n);
+  m->rigid = false;
+  m->share_lateral = m->share_axial = m->share_torsional = 0.0;
+  energy_shares(ctx, phi, m);
+  fill_mode_numbers(m, lambda);
+  m->whirl = classify_whirl(ctx, phi, m->share_lateral);
 }
 
 gr_status gr_modal_solve(const gr_model_t *model, double speed, gr_modes_t *out, gr_error_t *err) {

@@ -34,6 +34,8 @@ typedef struct {
   lapack_logical *select;
   lapack_int *ifail;
 
+  double norm_k, norm_c, norm_g; /* Frobenius norms of M^-1 K, M^-1 C, M^-1 G (backward errors) */
+
   size_t n_rb;   /* dimension of the null space of K relative to M */
   double *rigid; /* n x n_rb M-orthonormal basis of that null space */
 
@@ -55,6 +57,10 @@ void gr__modal_ctx_free(gr__modal_ctx_t *ctx);
  * Falls back to dgeev if inverse iteration does not converge. */
 gr_status gr__modal_ctx_solve(gr__modal_ctx_t *ctx, double speed, size_t n_low, gr_modes_t *out,
                               gr_error_t *err);
+
+/* Fills a non-rigid mode's numbers, energy shares, kind and whirl from its eigenvalue and shape;
+ * normalises phi (largest entry 1). Uses ctx's scratch: one thread per context. */
+void gr__modal_describe(gr__modal_ctx_t *ctx, double complex *phi, double complex lambda, gr_mode_t *m);
 
 /* A context for another thread: shares src's speed-independent data (read-only), owns its own
  * workspaces. Free it with gr__modal_ctx_free as usual; src must outlive it. */

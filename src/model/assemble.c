@@ -161,16 +161,18 @@ void gr__add_shaft_elements(const gr_system_t *sys, size_t shaft, const double *
   }
 }
 
-void gr__add_bearing(const gr_bearing_t *b, size_t node, double *K, double *C, size_t ld) {
+void gr__add_bearing(const gr_bearing_t *b, size_t node, bool radial, double *K, double *C, size_t ld) {
   const size_t x = gr_dof_index(node, GR_DIR_X), y = gr_dof_index(node, GR_DIR_Y);
   const size_t z = gr_dof_index(node, GR_DIR_Z), rx = gr_dof_index(node, GR_DIR_RX);
   const size_t ry = gr_dof_index(node, GR_DIR_RY), rz = gr_dof_index(node, GR_DIR_RZ);
-  if (K) {
+  if (K && radial) {
     /* Force on the shaft: f_x = -(kxx x + kxy y), f_y = -(kyx x + kyy y). */
     K[x + ld * x] += b->kxx;
     K[x + ld * y] += b->kxy;
     K[y + ld * x] += b->kyx;
     K[y + ld * y] += b->kyy;
+  }
+  if (K) {
     K[z + ld * z] += b->kzz;
     K[rx + ld * rx] += b->ktilt;
     K[ry + ld * ry] += b->ktilt;
@@ -277,6 +279,11 @@ static gr_status allocate(gr_model_t *m, size_t n_nodes, const gr_system_t *sys,
   m->K = gr_calloc(nn, sizeof(double), err);
   m->C = gr_calloc(nn, sizeof(double), err);
   m->G = gr_calloc(nn, sizeof(double), err);
+  m->K_struct = gr_calloc(nn, sizeof(double), err);
+  m->C_struct = gr_calloc(nn, sizeof(double), err);
+  m->n_bearings = sys->n_bearings;
+  m->bearings = gr_calloc(sys->n_bearings, sizeof *m->bearings, err);
+  m->unbalance = gr_calloc(sys->n_gears, sizeof *m->unbalance, err);
   m->n_shafts = sys->n_shafts;
   m->shaft_first_node = gr_calloc(sys->n_shafts, sizeof(size_t), err);
   m->shaft_node_count = gr_calloc(sys->n_shafts, sizeof(size_t), err);
@@ -290,23 +297,65 @@ static gr_status allocate(gr_model_t *m, size_t n_nodes, const gr_system_t *sys,
   m->f_torque = gr_calloc(m->n_dof, sizeof(double), err);
   if (!m->nodes || !m->dofs || !m->M || !m->K || !m->C || !m->G || !m->shaft_first_node ||
       !m->shaft_node_count || !m->spin_ratio || !m->gear_node || !m->disk_node || !m->bearing_node ||
-      !m->meshes || !m->f_gravity || !m->f_torque)
+      !m->meshes || !m->f_gravity || !m->f_torque || !m->K_struct || !m->C_struct || !m->bearings ||
+      !m->unbalance)
     return GR_E_NOMEM;
   return GR_OK;
 }
 
-static void add_mesh(gr_model_t *m, const gr_system_t *sys, size_t k) {
+/* Torque on the driver gear: the drive torque carried through the speed ratio (power balance). */
+static double driver_gear_torque(const gr_model_t *m, const gr_system_t *sys, const gr_gear_t *g1) {
+  return sys->drive.torque * fabs(m->spin_ratio[sys->drive.shaft]) / fabs(m->spin_ratio[g1->shaft]);
+}
+
+static gr_status add_mesh(gr_model_t *m, const gr_system_t *sys, size_t k, gr_error_t *err) {
   const gr_mesh_t *mesh = &sys->meshes[k];
   const gr_gear_t *g1 = &sys->gears[mesh->gear1], *g2 = &sys->gears[mesh->gear2];
   gr_mesh_link_t *link = &m->meshes[k];
   gr_mesh_kinematics(g1, g2, mesh->position_angle, m->spin_ratio[g1->shaft], link);
+  link->mesh = k;
   for (int d = 0; d < 6; ++d) {
     link->dof[d] = gr_dof_index(m->gear_node[mesh->gear1], (gr_dir)d);
     link->dof[6 + d] = gr_dof_index(m->gear_node[mesh->gear2], (gr_dir)d);
   }
-  link->stiffness = mesh->stiffness;
-  link->damping = mesh->damping;
   link->order = g1->teeth * fabs(m->spin_ratio[g1->shaft]);
+  if (mesh->stiffness_model == GR_MESH_STIFFNESS_ISO6336) {
+    gr_iso6336_t iso;
+    gr_status st = gr_mesh_iso6336(g1, g2, driver_gear_torque(m, sys, g1), GR_MAX_HARMONICS, &iso, err);
+    if (st != GR_OK)
+      return gr_error_add(err, st,
+                          "%s:%d:%d: error: meshes.%s: the ISO 6336 mesh stiffness could not be derived",
+                          mesh->src.file, mesh->src.line, mesh->src.column, mesh->name);
+    link->stiffness = iso.k0;
+    link->n_harmonics = iso.n_harmonics;
+    for (size_t h = 0; h < iso.n_harmonics; ++h) {
+      link->stiffness_cos[h] = iso.harmonic_cos[h];
+      link->stiffness_sin[h] = iso.harmonic_sin[h];
+    }
+  } else {
+    link->stiffness = mesh->stiffness;
+    link->n_harmonics = mesh->n_harmonics;
+    for (size_t h = 0; h < mesh->n_harmonics; ++h) {
+      link->stiffness_cos[h] = mesh->stiffness_cos[h];
+      link->stiffness_sin[h] = mesh->stiffness_sin[h];
+    }
+  }
+  /* Equivalent mass of the pair along the line of action from the gears' polar inertias, the
+   * usual definition behind a mesh damping ratio (e.g. Kahraman & Singh 1990):
+   * m_e = 1 / (r_b1^2 / I_p1 + r_b2^2 / I_p2). */
+  const double mob = g1->base_radius * g1->base_radius / g1->polar_inertia +
+                     g2->base_radius * g2->base_radius / g2->polar_inertia;
+  link->equivalent_mass = mob > 0 ? 1.0 / mob : 0;
+  link->damping = mesh->damping_given
+                      ? mesh->damping
+                      : 2 * mesh->damping_ratio * sqrt(link->stiffness * link->equivalent_mass);
+  link->backlash = mesh->backlash;
+  link->te_mean = mesh->te_mean;
+  link->n_te = mesh->n_te;
+  for (size_t h = 0; h < mesh->n_te; ++h) {
+    link->te_cos[h] = mesh->te_cos[h];
+    link->te_sin[h] = mesh->te_sin[h];
+  }
   const size_t n = m->n_dof;
   for (int a = 0; a < 12; ++a)
     for (int b = 0; b < 12; ++b) {
@@ -314,6 +363,31 @@ static void add_mesh(gr_model_t *m, const gr_system_t *sys, size_t k) {
       m->K[at] += link->stiffness * link->v[a] * link->v[b];
       m->C[at] += link->damping * link->v[a] * link->v[b];
     }
+  return GR_OK;
+}
+
+static void add_bearing_link(gr_model_t *m, const gr_system_t *sys, size_t i) {
+  const gr_bearing_t *b = &sys->bearings[i];
+  gr_bearing_link_t *l = &m->bearings[i];
+  l->bearing = i;
+  l->law = b->law;
+  l->node = m->bearing_node[i];
+  l->dof_x = gr_dof_index(l->node, GR_DIR_X);
+  l->dof_y = gr_dof_index(l->node, GR_DIR_Y);
+  l->clearance = b->clearance;
+  l->contact_stiffness = b->contact_stiffness > 0 ? b->contact_stiffness : b->kxx;
+  l->n_balls = b->n_balls;
+  l->hertz_constant = b->hertz_constant;
+  /* Outer ring fixed, inner ring turning with the shaft (validation §1.5). */
+  l->cage_ratio =
+      b->pitch_diameter > 0 ? 0.5 * (1 - b->ball_diameter * cos(b->contact_angle) / b->pitch_diameter) : 0;
+  l->spin_ratio = m->spin_ratio[b->shaft];
+  /* With the nonlinear laws off a nonlinear bearing acts with its in-contact coefficients, the
+   * same terms the linearised K carries for it. */
+  l->kxx = b->kxx;
+  l->kyy = b->kyy;
+  l->kxy = b->kxy;
+  l->kyx = b->kyx;
 }
 
 /* Drive torque along the driver's spin; the load opposes its shaft's spin and, unless the study
@@ -369,7 +443,7 @@ gr_status gr_model_build(const gr_system_t *sys, gr_model_t *m, gr_error_t *err)
   }
   for (size_t s = 0; s < sys->n_shafts; ++s) {
     memset(Gs, 0, n * n * sizeof *Gs);
-    gr__add_shaft_elements(sys, s, pos[s], count[s], m->shaft_first_node[s], m->M, m->K, Gs, n);
+    gr__add_shaft_elements(sys, s, pos[s], count[s], m->shaft_first_node[s], m->M, m->K_struct, Gs, n);
     if (sys->options.gyroscopic)
       for (size_t i = 0; i < n * n; ++i)
         m->G[i] += m->spin_ratio[s] * Gs[i];
@@ -392,14 +466,38 @@ gr_status gr_model_build(const gr_system_t *sys, gr_model_t *m, gr_error_t *err)
   for (size_t i = 0; i < sys->n_bearings; ++i) {
     const gr_bearing_t *b = &sys->bearings[i];
     m->bearing_node[i] = gr_model_node_at(m, b->shaft, b->position);
-    gr__add_bearing(b, m->bearing_node[i], m->K, m->C, n);
+    gr__add_bearing(b, m->bearing_node[i], b->law == GR_BEARING_LINEAR, m->K_struct, m->C_struct, n);
+    add_bearing_link(m, sys, i);
   }
-  for (size_t k = 0; k < sys->n_meshes; ++k)
-    add_mesh(m, sys, k);
-
-  /* Rayleigh damping on the assembled M and K, added to the discrete dampers already in C. */
+  /* Rayleigh damping acts on the structure (shafts and linear bearing stiffness); the mesh has its
+   * own damping c_m, so beta on the mesh stiffness would count it twice. */
   for (size_t i = 0; i < n * n; ++i)
-    m->C[i] += sys->options.rayleigh_alpha * m->M[i] + sys->options.rayleigh_beta * m->K[i];
+    m->C_struct[i] += sys->options.rayleigh_alpha * m->M[i] + sys->options.rayleigh_beta * m->K_struct[i];
+
+  /* The linearised model: the structure, the in-contact radial stiffness of nonlinear bearings
+   * and the mean mesh stiffness and damping. */
+  memcpy(m->K, m->K_struct, n * n * sizeof *m->K);
+  memcpy(m->C, m->C_struct, n * n * sizeof *m->C);
+  for (size_t i = 0; i < sys->n_bearings; ++i) {
+    const gr_bearing_t *b = &sys->bearings[i];
+    if (b->law == GR_BEARING_LINEAR)
+      continue;
+    gr_bearing_t radial_only = {.kxx = b->kxx, .kyy = b->kyy, .kxy = b->kxy, .kyx = b->kyx};
+    gr__add_bearing(&radial_only, m->bearing_node[i], true, m->K, NULL, n);
+  }
+  for (size_t k = 0; k < sys->n_meshes && st == GR_OK; ++k)
+    st = add_mesh(m, sys, k, err);
+  if (st != GR_OK)
+    goto done;
+
+  for (size_t i = 0; i < sys->n_gears; ++i) {
+    const gr_gear_t *g = &sys->gears[i];
+    if (g->eccentricity > 0)
+      m->unbalance[m->n_unbalance++] = (gr_unbalance_t){.node = m->gear_node[i],
+                                                        .me = g->mass * g->eccentricity,
+                                                        .phase = g->unbalance_phase,
+                                                        .spin_ratio = m->spin_ratio[g->shaft]};
+  }
 
   /* Gravity: the consistent load of a uniform acceleration is M times that rigid translation. */
   for (size_t j = 0; j < n; ++j) {
@@ -430,6 +528,10 @@ void gr_model_free(gr_model_t *m) {
   free(m->K);
   free(m->C);
   free(m->G);
+  free(m->K_struct);
+  free(m->C_struct);
+  free(m->bearings);
+  free(m->unbalance);
   free(m->shaft_first_node);
   free(m->shaft_node_count);
   free(m->spin_ratio);

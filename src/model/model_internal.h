@@ -13,8 +13,9 @@ gr_status gr__shaft_mesh(const gr_system_t *sys, size_t shaft, double **pos, siz
 void gr__add_shaft_elements(const gr_system_t *sys, size_t shaft, const double *pos, size_t n, size_t first,
                             double *M, double *K, double *G, size_t ld);
 
-/* Adds a linear bearing's stiffness and damping at global node `node`. */
-void gr__add_bearing(const gr_bearing_t *b, size_t node, double *K, double *C, size_t ld);
+/* Adds a bearing's linear stiffness and damping at global node `node`; with radial = false the
+ * radial stiffness (kxx, kxy, kyx, kyy) is left out (a nonlinear law provides it). */
+void gr__add_bearing(const gr_bearing_t *b, size_t node, bool radial, double *K, double *C, size_t ld);
 
 /* Index of the node nearest to position in pos[0..n-1]. */
 size_t gr__nearest(const double *pos, size_t n, double position);

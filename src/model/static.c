@@ -119,7 +119,7 @@ gr_status gr_shaft_lateral_stiffness(const gr_system_t *sys, size_t shaft, size_
       bearing.kxx = bearing.kyy = bearing.kzz = 1e6 * kmax;
       bearing.kxy = bearing.kyx = 0;
     }
-    gr__add_bearing(&bearing, gr__nearest(pos, n_nodes, bearing.position), K, NULL, n);
+    gr__add_bearing(&bearing, gr__nearest(pos, n_nodes, bearing.position), true, K, NULL, n);
   }
   const size_t node = gr__nearest(pos, n_nodes, sys->gears[gear].position);
   f[gr_dof_index(node, GR_DIR_X)] = 1.0;

@@ -92,6 +92,21 @@ static void test_seed_baseline(void **state) {
   assert_close(m->center_distance * 1e3, 143.664, 1e-5, "center distance");
   assert_close(m->stiffness, 3.85e8, 1e-12, "mesh stiffness");
   assert_true(m->damping == 0.0);
+  assert_false(m->damping_given);
+  assert_close(m->damping_ratio, 0.1, 0, "mesh damping ratio (paper)");
+  assert_int_equal(m->stiffness_model, GR_MESH_STIFFNESS_FOURIER);
+  assert_close(m->backlash, 40e-6, 1e-12, "backlash (paper)");
+  assert_int_equal(m->n_harmonics, 3);
+  /* The contact-line harmonics: magnitudes 2 |sinc(n eps_a) sinc(n eps_b)| k0 (validation 1.4). */
+  static const double mags[3] = {0.1288, 0.0222, 0.0072};
+  for (size_t n = 0; n < 3; n++)
+    assert_true(fabs(hypot(m->stiffness_cos[n], m->stiffness_sin[n]) / m->stiffness - mags[n]) < 5e-5);
+  assert_close(m->stiffness_cos[0], -2.7747e7, 1e-12, "a_1");
+  assert_close(m->stiffness_sin[0], -4.1106e7, 1e-12, "b_1");
+  for (size_t n = 3; n < GR_MAX_HARMONICS; n++)
+    assert_true(m->stiffness_cos[n] == 0.0 && m->stiffness_sin[n] == 0.0);
+  assert_true(m->te_mean == 0.0);
+  assert_int_equal(m->n_te, 0);
 
   const gr_bearing_t *b0 = &sys.bearings[0], *b1 = &sys.bearings[1];
   assert_string_equal(b0->name, "driver-left");
@@ -101,6 +116,26 @@ static void test_seed_baseline(void **state) {
   assert_true(b1->kzz == 0.0 && b0->kxy == 0.0 && b0->cxx == 0.0 && b0->ktilt == 0.0);
   assert_close(b1->position, 0.3, 1e-12, "bearing position");
   assert_int_equal(sys.bearings[2].shaft, 1);
+  for (size_t i = 0; i < 4; i++) {
+    const gr_bearing_t *bi = &sys.bearings[i];
+    assert_int_equal(bi->law, GR_BEARING_CLEARANCE_RADIAL);
+    assert_close(bi->clearance, 10e-6, 1e-12, "clearance (paper)");
+    assert_close(bi->contact_stiffness, 1e8, 0, "contact stiffness (paper)");
+    assert_close(bi->kxx, 1e8, 0, "kxx kept for the linear analyses");
+    assert_int_equal(bi->n_balls, 0);
+    assert_true(bi->ball_diameter == 0.0 && bi->hertz_constant == 0.0);
+  }
+
+  assert_int_equal(sys.solver.kind, GR_SOLVER_ARKODE_IMEX);
+  assert_true(sys.solver.step == 0.0);
+  assert_close(sys.solver.rtol, 1e-6, 0, "rtol");
+  assert_close(sys.solver.atol, 1e-12, 0, "atol");
+  assert_int_equal(sys.solver.max_steps, 0);
+  assert_false(sys.solver.allow_unstable_step);
+  assert_close(sys.simulate.transient_revs, 200.0, 0, "transient revs");
+  assert_close(sys.simulate.revs, 100.0, 0, "revs");
+  assert_int_equal(sys.simulate.samples_per_rev, 64);
+  assert_true(sys.simulate.src.line > 0);
 
   assert_int_equal(sys.driver_shaft, 0);
   assert_int_equal(sys.drive.shaft, 0);
@@ -148,6 +183,52 @@ static void test_seed_flexible(void **state) {
   assert_close(sys.bearings[3].position, 0.4, 1e-12, "bearing position");
   assert_close(sys.reference_shaft_stiffness[0], 1.14e7, 0, "k_s");
   assert_close(sys.reference_shaft_stiffness[1], 1.14e7, 0, "k_s");
+  assert_int_equal(sys.bearings[3].law, GR_BEARING_CLEARANCE_RADIAL);
+  assert_close(sys.bearings[3].clearance, 10e-6, 1e-12, "clearance");
+  assert_close(sys.meshes[0].backlash, 40e-6, 1e-12, "backlash");
+  assert_int_equal(sys.meshes[0].n_harmonics, 3);
+  assert_int_equal(sys.solver.kind, GR_SOLVER_ARKODE_IMEX);
+  gr_system_free(&sys);
+}
+
+static void test_seed_ball_bearings(void **state) {
+  (void)state;
+  gr_system_t sys;
+  load_ok("examples/seed-ball-bearings.yaml", &sys);
+  assert_string_equal(sys.name, "seed-ball-bearings");
+  assert_int_equal(sys.n_bearings, 4);
+  for (size_t i = 0; i < 4; i++) {
+    const gr_bearing_t *b = &sys.bearings[i];
+    assert_int_equal(b->law, GR_BEARING_BALL);
+    assert_int_equal(b->n_balls, 9);
+    assert_close(b->ball_diameter, 7.938e-3, 1e-12, "ball diameter");
+    assert_close(b->pitch_diameter, 38.5e-3, 1e-12, "pitch diameter");
+    assert_close(b->contact_angle, 40.0 * DEG, 1e-12, "contact angle");
+    assert_close(b->clearance, 10e-6, 1e-12, "clearance");
+    assert_close(b->hertz_constant, 9.29e9, 1e-12, "Hertz constant");
+    assert_true(b->contact_stiffness == 0.0); /* a clearance-law key only */
+    assert_close(b->kxx, 1e8, 0, "linear stiffness kept");
+  }
+  /* The mesh is the baseline's. */
+  assert_close(sys.meshes[0].backlash, 40e-6, 1e-12, "backlash");
+  assert_int_equal(sys.meshes[0].n_harmonics, 3);
+  gr_system_free(&sys);
+}
+
+static void test_seed_iso_stiffness(void **state) {
+  (void)state;
+  gr_system_t sys;
+  load_ok("examples/seed-iso-stiffness.yaml", &sys);
+  assert_string_equal(sys.name, "seed-iso-stiffness");
+  const gr_mesh_t *m = &sys.meshes[0];
+  assert_int_equal(m->stiffness_model, GR_MESH_STIFFNESS_ISO6336);
+  assert_true(m->stiffness == 0.0); /* derived by the model */
+  assert_int_equal(m->n_harmonics, 0);
+  assert_close(m->backlash, 40e-6, 1e-12, "backlash");
+  assert_close(m->damping_ratio, 0.1, 0, "damping ratio");
+  assert_close(sys.gears[0].face_width, 0.02, 1e-12, "face width");
+  assert_close(sys.gears[1].face_width, 0.02, 1e-12, "face width");
+  assert_int_equal(sys.bearings[0].law, GR_BEARING_CLEARANCE_RADIAL);
   gr_system_free(&sys);
 }
 
@@ -256,12 +337,31 @@ static void test_defaults(void **state) {
   assert_true(g1->eccentricity == 0.0 && g1->unbalance_phase == 0.0);
   assert_string_equal(sys.meshes[0].name, "mesh1");
   assert_true(sys.meshes[0].position_angle == 0.0 && sys.meshes[0].damping == 0.0);
+  const gr_mesh_t *me = &sys.meshes[0];
+  assert_false(me->damping_given);
+  assert_close(me->damping_ratio, 0.1, 0, "damping ratio default");
+  assert_int_equal(me->stiffness_model, GR_MESH_STIFFNESS_FOURIER);
+  assert_int_equal(me->n_harmonics, 0);
+  assert_true(me->backlash == 0.0 && me->te_mean == 0.0);
+  assert_int_equal(me->n_te, 0);
   assert_close(sys.meshes[0].center_distance, 0.05, 1e-12, "center distance");
   const gr_bearing_t *br = &sys.bearings[0];
   assert_string_equal(br->name, "bearing1");
   assert_int_equal(br->law, GR_BEARING_LINEAR);
   assert_true(br->kxx == 1e7 && br->kyy == 2e7 && br->kxy == -1e6 && br->kyx == 0.0);
   assert_true(br->cxx == 10.0 && br->cyy == 20.0);
+  assert_true(br->clearance == 0.0 && br->contact_stiffness == 0.0 && br->n_balls == 0);
+  assert_true(br->ball_diameter == 0.0 && br->pitch_diameter == 0.0 && br->contact_angle == 0.0);
+  assert_true(br->hertz_constant == 0.0);
+  /* No solver or simulate section: the defaults. */
+  assert_int_equal(sys.solver.kind, GR_SOLVER_ARKODE_IMEX);
+  assert_true(sys.solver.step == 0.0 && sys.solver.max_steps == 0);
+  assert_close(sys.solver.rtol, 1e-6, 0, "rtol default");
+  assert_close(sys.solver.atol, 1e-12, 0, "atol default");
+  assert_false(sys.solver.allow_unstable_step);
+  assert_close(sys.simulate.transient_revs, 200.0, 0, "transient_revs default");
+  assert_close(sys.simulate.revs, 100.0, 0, "revs default");
+  assert_int_equal(sys.simulate.samples_per_rev, 64);
   /* Drive defaults to the first mesh's driver shaft; power becomes torque at the operating speed. */
   assert_int_equal(sys.driver_shaft, 0);
   assert_true(sys.drive.position == 0.0);
@@ -276,6 +376,161 @@ static void test_defaults(void **state) {
   for (size_t i = 0; i < 8; i++)
     assert_true(isnan(sys.reference_shaft_stiffness[i]));
   gr_system_free(&sys);
+}
+
+/* The time-response keys: every law, explicit solver and simulate values, a transmission error. */
+static const char *dynamic =
+    "materials:\n"
+    "  - {name: s, youngs_modulus: 200 GPa, poisson_ratio: 0.3, density: 8000}\n"
+    "shafts:\n"
+    "  - {name: a, segments: [{length: 0.3, outer_diameter: 0.02, material: s}]}\n"
+    "  - {name: b, segments: [{length: 0.3, outer_diameter: 0.02, material: s}]}\n"
+    "gears:\n"
+    "  - {name: g1, shaft: a, position: 0.15, teeth: 20, normal_module: 2 mm,"
+    " face_width: 10 mm, material: s}\n"
+    "  - {name: g2, shaft: b, position: 0.15, teeth: 30, normal_module: 2 mm,"
+    " face_width: 10 mm, material: s}\n"
+    "meshes:\n"
+    "  - driver: g1\n"
+    "    driven: g2\n"
+    "    stiffness: 2e8 N/m\n"
+    "    stiffness_harmonics: [{cos: 1e7 N/m}, {}, {sin: -2 kN/mm}]\n"
+    "    damping: 500 N*s/m\n"
+    "    backlash: 20 um\n"
+    "    transmission_error:\n"
+    "      mean: 5 um\n"
+    "      harmonics: [{cos: 2 um, sin: -1 um}, {sin: 0.5 um}]\n"
+    "bearings:\n"
+    "  - {shaft: a, position: 0, law: clearance-axes, kxx: 3e7, kyy: 4e7, clearance: 5 um}\n"
+    "  - {shaft: a, position: 0.3, law: clearance-radial, stiffness: 1e8, clearance: 0,"
+    " contact_stiffness: 2e8 N/m}\n"
+    "  - {shaft: b, position: 0, law: ball, balls: 12, ball_diameter: 8 mm,"
+    " pitch_diameter: 40 mm, hertz_constant: 3e5 N/mm^1.5}\n"
+    "  - {shaft: b, position: 0.3, law: linear, stiffness: 1e8}\n"
+    "operating: {speed: 1500 rpm}\n"
+    "solver: {method: rk4, step: 1e-5 s, rtol: 1e-4, atol: 1e-9, max_steps: 500000,"
+    " allow_unstable_step: true}\n"
+    "simulate: {transient_revs: 12.5, revs: 30, samples_per_rev: 128}\n";
+
+static void test_dynamic_keys(void **state) {
+  (void)state;
+  gr_system_t sys;
+  load_text_ok(dynamic, &sys);
+  const gr_mesh_t *m = &sys.meshes[0];
+  assert_int_equal(m->n_harmonics, 3);
+  assert_true(m->stiffness_cos[0] == 1e7 && m->stiffness_sin[0] == 0.0);
+  assert_true(m->stiffness_cos[1] == 0.0 && m->stiffness_sin[1] == 0.0);
+  assert_true(m->stiffness_cos[2] == 0.0 && m->stiffness_sin[2] == -2e6);
+  assert_true(m->damping_given);
+  assert_close(m->damping, 500.0, 0, "damping");
+  assert_close(m->backlash, 20e-6, 1e-12, "backlash");
+  assert_close(m->te_mean, 5e-6, 1e-12, "te mean");
+  assert_int_equal(m->n_te, 2);
+  assert_close(m->te_cos[0], 2e-6, 1e-12, "te cos 1");
+  assert_close(m->te_sin[0], -1e-6, 1e-12, "te sin 1");
+  assert_true(m->te_cos[1] == 0.0);
+  assert_close(m->te_sin[1], 0.5e-6, 1e-12, "te sin 2");
+
+  const gr_bearing_t *b = sys.bearings;
+  assert_int_equal(b[0].law, GR_BEARING_CLEARANCE_AXES);
+  assert_close(b[0].clearance, 5e-6, 1e-12, "clearance");
+  assert_close(b[0].contact_stiffness, 3e7, 0, "contact stiffness defaults to kxx");
+  assert_int_equal(b[1].law, GR_BEARING_CLEARANCE_RADIAL);
+  assert_true(b[1].clearance == 0.0);
+  assert_close(b[1].contact_stiffness, 2e8, 0, "contact stiffness given");
+  assert_int_equal(b[2].law, GR_BEARING_BALL);
+  assert_int_equal(b[2].n_balls, 12);
+  assert_close(b[2].ball_diameter, 8e-3, 1e-12, "d");
+  assert_close(b[2].pitch_diameter, 40e-3, 1e-12, "D");
+  assert_true(b[2].contact_angle == 0.0 && b[2].clearance == 0.0); /* defaults */
+  assert_close(b[2].hertz_constant, 3e5 * pow(1e3, 1.5), 1e-12, "K from N/mm^1.5");
+  assert_true(b[2].kxx == 0.0); /* no linear stiffness needed for a ball bearing */
+  assert_int_equal(b[3].law, GR_BEARING_LINEAR);
+
+  assert_int_equal(sys.solver.kind, GR_SOLVER_RK4);
+  assert_close(sys.solver.step, 1e-5, 0, "step");
+  assert_close(sys.solver.rtol, 1e-4, 0, "rtol");
+  assert_close(sys.solver.atol, 1e-9, 0, "atol");
+  assert_int_equal(sys.solver.max_steps, 500000);
+  assert_true(sys.solver.allow_unstable_step);
+  assert_close(sys.simulate.transient_revs, 12.5, 0, "fractional transient revs");
+  assert_close(sys.simulate.revs, 30.0, 0, "revs");
+  assert_int_equal(sys.simulate.samples_per_rev, 128);
+  assert_true(sys.simulate.src.line > 0);
+  gr_system_free(&sys);
+
+  /* Each solver method name maps onto gr_solver_kind; a null section is all defaults. */
+  static const char *const methods[] = {"rk4", "arkode-erk", "arkode-imex", "cvode-bdf", "newmark"};
+  for (size_t k = 0; k < 5; k++) {
+    char text[512];
+    snprintf(text, sizeof text,
+             "materials: [{name: s, youngs_modulus: 200 GPa, poisson_ratio: 0.3, density: 8000}]\n"
+             "shafts: [{name: a, segments: [{length: 0.2, outer_diameter: 0.02, material: s}]}]\n"
+             "operating: {speed: 100 rad/s}\nsolver: {method: %s}\nsimulate:\n",
+             methods[k]);
+    load_text_ok(text, &sys);
+    assert_int_equal(sys.solver.kind, (int)k);
+    assert_int_equal(sys.simulate.samples_per_rev, 64);
+    gr_system_free(&sys);
+  }
+}
+
+/* Law keys on the wrong law, missing law keys and mesh conflicts are all reported together. */
+static void test_dynamic_errors(void **state) {
+  (void)state;
+  const char *text = "materials: [{name: s, youngs_modulus: 200 GPa, poisson_ratio: 0.3, density: 8000}]\n"
+                     "shafts:\n"
+                     "  - {name: a, segments: [{length: 0.3, outer_diameter: 0.02, material: s}]}\n"
+                     "  - {name: b, segments: [{length: 0.3, outer_diameter: 0.02, material: s}]}\n"
+                     "gears:\n"
+                     "  - {name: g1, shaft: a, position: 0.15, teeth: 20, normal_module: 2 mm,"
+                     " face_width: 10 mm, material: s}\n"
+                     "  - {name: g2, shaft: b, position: 0.15, teeth: 30, normal_module: 2 mm,"
+                     " face_width: 10 mm, material: s}\n"
+                     "meshes:\n"
+                     "  - {driver: g1, driven: g2, damping_ratio: 0.05}\n"
+                     "bearings:\n"
+                     "  - {shaft: a, position: 0, law: clearance-radial}\n"
+                     "  - {shaft: b, position: 0, law: ball, balls: 9, clearance: 1 um}\n"
+                     "  - {shaft: b, position: 0.3, contact_angle: 10 deg}\n"
+                     "operating: {speed: 1500 rpm}\n";
+  gr_system_t sys;
+  gr_error_t err;
+  gr_error_init(&err);
+  assert_int_equal(gr_config_load_string(text, strlen(text), "dyn.yaml", &sys, &err), GR_E_INPUT);
+  static const char *const want[] = {
+      "dyn.yaml:9:5: error: meshes[0].stiffness: missing required key 'stiffness' (or give stiffness_model: "
+      "iso6336",
+      "dyn.yaml:11:5: error: bearings[0].clearance: missing key 'clearance' (required by law "
+      "'clearance-radial')",
+      "dyn.yaml:11:5: error: bearings[0].contact_stiffness: missing key 'contact_stiffness' (its default is "
+      "the bearing's kxx, which is 0 here",
+      "dyn.yaml:12:5: error: bearings[1].ball_diameter: missing key 'ball_diameter' (required by law 'ball')",
+      "dyn.yaml:12:5: error: bearings[1].pitch_diameter: missing key 'pitch_diameter'",
+      "dyn.yaml:12:5: error: bearings[1].hertz_constant: missing key 'hertz_constant'",
+      "dyn.yaml:13:31: error: bearings[2].contact_angle: 'contact_angle' applies to law 'ball' only (this "
+      "bearing's law is 'linear')",
+  };
+  for (size_t i = 0; i < sizeof want / sizeof want[0]; i++)
+    if (!strstr(err.text, want[i]))
+      fail_msg("missing error line '%s'; got:\n%s", want[i], err.text);
+  assert_int_equal(err.count, sizeof want / sizeof want[0]);
+
+  /* Enum values get the same "did you mean" as keys. */
+  const char *solver = "materials: [{name: s, youngs_modulus: 200 GPa, poisson_ratio: 0.3, density: 8000}]\n"
+                       "shafts: [{name: a, segments: [{length: 0.2, outer_diameter: 0.02, material: s}]}]\n"
+                       "operating: {speed: 100 rad/s}\n"
+                       "solver: {method: cvode, stepp: 1e-5 s}\n"
+                       "simulate: {revs: 0, samples_per_rev: 0}\n";
+  gr_error_init(&err);
+  assert_int_equal(gr_config_load_string(solver, strlen(solver), "s.yaml", &sys, &err), GR_E_INPUT);
+  assert_non_null(strstr(err.text,
+                         "s.yaml:4:18: error: solver.method: cvode: expected one of: rk4, arkode-erk, "
+                         "arkode-imex, cvode-bdf, newmark; did you mean 'cvode-bdf'?"));
+  assert_non_null(strstr(err.text, "s.yaml:4:25: error: solver.stepp: unknown key; did you mean 'step'?"));
+  assert_non_null(strstr(err.text, "s.yaml:5:18: error: simulate.revs: 0: must be > 0"));
+  assert_non_null(strstr(err.text, "simulate.samples_per_rev: 0: must be >= 1 and <= 1000000"));
+  assert_int_equal(err.count, 4);
 }
 
 /* Several problems in one file are all reported, each on its own line. */
@@ -349,10 +604,12 @@ static void test_aliases(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_seed_baseline), cmocka_unit_test(test_seed_flexible),
-      cmocka_unit_test(test_friswell),      cmocka_unit_test(test_getting_started),
-      cmocka_unit_test(test_defaults),      cmocka_unit_test(test_collects_all_errors),
-      cmocka_unit_test(test_io_errors),     cmocka_unit_test(test_aliases),
+      cmocka_unit_test(test_seed_baseline),      cmocka_unit_test(test_seed_flexible),
+      cmocka_unit_test(test_friswell),           cmocka_unit_test(test_getting_started),
+      cmocka_unit_test(test_defaults),           cmocka_unit_test(test_collects_all_errors),
+      cmocka_unit_test(test_io_errors),          cmocka_unit_test(test_aliases),
+      cmocka_unit_test(test_seed_ball_bearings), cmocka_unit_test(test_seed_iso_stiffness),
+      cmocka_unit_test(test_dynamic_keys),       cmocka_unit_test(test_dynamic_errors),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

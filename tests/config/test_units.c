@@ -76,6 +76,9 @@ static const good_case good[] = {
     {"3 Nms/rad", GR_Q_ROT_DAMPING, 3.0},
     {"100 rad/s", GR_Q_ANGULAR_SPEED, 100.0},
     {"3000 rpm", GR_Q_ANGULAR_SPEED, 100.0 * PI},
+    {"9.29e9 N/m^1.5", GR_Q_HERTZ, 9.29e9},
+    {"1 N/mm^1.5", GR_Q_HERTZ, 31622.776601683793},
+    {"2.938e5 N/mm^1.5", GR_Q_HERTZ, 2.938e5 * 31622.776601683793},
     {"3000 rev/min", GR_Q_ANGULAR_SPEED, 100.0 * PI},
     {"50 rev/s", GR_Q_ANGULAR_SPEED, 100.0 * PI},
     {"50 Hz", GR_Q_FREQUENCY, 50.0},
@@ -140,6 +143,7 @@ static void test_quantity_tables(void **state) {
       [GR_Q_ACCELERATION] = "1 m/s^2",
       [GR_Q_TIME] = "1 s",
       [GR_Q_INVERSE_TIME] = "1 1/s",
+      [GR_Q_HERTZ] = "1 N/m^1.5",
   };
   for (int q = 0; q < GR_Q_COUNT; q++) {
     assert_non_null(gr_quantity_name((gr_quantity)q));
@@ -195,6 +199,9 @@ static const bad_case bad[] = {
     {"12abc!", GR_Q_LENGTH, "unknown unit 'abc!'"},
     {"0.3 x", GR_Q_DIMENSIONLESS, "dimensionless: give a bare number"},
     {"- 5 mm", GR_Q_LENGTH, "not a number"},
+    {"1e8 N/m", GR_Q_HERTZ,
+     "'N/m' is a stiffness, not a Hertz contact constant (allowed: N/m^1.5, N/mm^1.5)"},
+    {"1e10 N/m^1.5", GR_Q_STIFFNESS, "'N/m^1.5' is a Hertz contact constant, not a stiffness"},
 };
 
 static void test_rejected_units(void **state) {

@@ -160,6 +160,102 @@ static void test_campbell_exact_grid_crossing(void **state) {
   fx_free(m);
 }
 
+/* Two modes that do not interact cross exactly on a grid speed: the disk with a torsional spring
+ * whose constant mode (700 rad/s) the falling backward tilt branch meets at
+ * W_c = (kt - Id w_t^2) / (Ip w_t). There the eigenvalues coincide to rounding and LAPACK returns
+ * arbitrary mixtures of the two shapes (a "coupled" mode with a circular tilt and a twist); the
+ * tracking must re-base them on the previous shapes, so each track keeps its identity through the
+ * crossing, whatever the basis LAPACK picked. The same with the crossing 1e-9 off the grid. */
+static const double t_wt = 700.0;
+
+static gr_model_t *disk_torsion(void) {
+  gr_model_t *m = disk();
+  FX(m->K, m, GR_DIR_RZ, GR_DIR_RZ) = d_ip * t_wt * t_wt;
+  return m;
+}
+
+static void check_torsion_crossing(double offset) {
+  gr_model_t *m = disk_torsion();
+  const double wc = (d_kt - d_id * t_wt * t_wt) / (d_ip * t_wt);
+  enum { N = 1001, MID = 500 };
+  double *speeds = malloc(N * sizeof *speeds);
+  for (size_t k = 0; k < N; k++)
+    speeds[k] = wc * (1.0 + offset) * (double)k / (double)MID;
+  speeds[MID] = wc * (1.0 + offset);
+  gr_campbell_t c;
+  assert_int_equal(gr_campbell(m, speeds, N, 3, &c, NULL), GR_OK);
+  assert_int_equal(c.n_tracks, 3);
+  /* at rest: torsion 700, the tilt pair 816.5 (backward first) */
+  size_t tt = SIZE_MAX, tb = SIZE_MAX, tf = SIZE_MAX;
+  for (size_t t = 0; t < c.n_tracks; t++) {
+    if (c.kind[t * N] == GR_KIND_TORSIONAL)
+      tt = t;
+    else if (c.whirl[t * N] == GR_WHIRL_BACKWARD)
+      tb = t;
+    else if (c.whirl[t * N] == GR_WHIRL_FORWARD)
+      tf = t;
+  }
+  assert_true(tt != SIZE_MAX && tb != SIZE_MAX && tf != SIZE_MAX);
+  for (size_t k = 0; k < N; k++) {
+    double w = speeds[k];
+    /* within the cluster (|dW| <= 1e-6 relative) a shape may take its partner's eigenvalue: off by
+     * at most the gap, GR_CLUSTER_TOL; everywhere else the branch exactly */
+    double tol = fabs(w - wc) < 1e-5 * wc ? 1e-6 : 1e-9;
+    if (!(fabs(c.f_hz[tt * N + k] - t_wt / TWO_PI) < tol * t_wt / TWO_PI))
+      fail_msg("k %zu: torsional track %.12g Hz, want %.12g", k, c.f_hz[tt * N + k], t_wt / TWO_PI);
+    if (!(fabs(c.f_hz[tb * N + k] - bw(w) / TWO_PI) < tol * bw(w) / TWO_PI))
+      fail_msg("k %zu: backward track %.12g Hz, want %.12g", k, c.f_hz[tb * N + k], bw(w) / TWO_PI);
+    assert_true(fabs(c.f_hz[tf * N + k] - fw(w) / TWO_PI) < 1e-9 * fw(w));
+    if (c.kind[tt * N + k] != GR_KIND_TORSIONAL || c.whirl[tt * N + k] != GR_WHIRL_NONE)
+      fail_msg("k %zu: torsional track is %s, %s", k, gr_mode_kind_name(c.kind[tt * N + k]),
+               gr_whirl_name(c.whirl[tt * N + k]));
+    if (c.kind[tb * N + k] != GR_KIND_LATERAL || c.whirl[tb * N + k] != GR_WHIRL_BACKWARD)
+      fail_msg("k %zu: backward track is %s, %s", k, gr_mode_kind_name(c.kind[tb * N + k]),
+               gr_whirl_name(c.whirl[tb * N + k]));
+    assert_int_equal(c.kind[tf * N + k], GR_KIND_LATERAL);
+    assert_int_equal(c.whirl[tf * N + k], GR_WHIRL_FORWARD);
+  }
+  /* the backward branch meets the torsional line: below it before W_c, above it after */
+  assert_true(c.f_hz[tb * N + MID - 1] > c.f_hz[tt * N + MID - 1]);
+  assert_true(c.f_hz[tb * N + MID + 1] < c.f_hz[tt * N + MID + 1]);
+  gr_campbell_free(&c);
+  free(speeds);
+  fx_free(m);
+}
+
+static void test_campbell_uncoupled_crossing_on_grid(void **state) {
+  (void)state;
+  check_torsion_crossing(0.0);
+  check_torsion_crossing(1e-9);
+  check_torsion_crossing(-1e-9);
+}
+
+/* Only the crossing speed and its neighbours: a coarse grid gives the tracking no small steps to
+ * lean on, and the result at the crossing must not depend on the basis LAPACK returns there. */
+static void test_campbell_uncoupled_crossing_coarse(void **state) {
+  (void)state;
+  gr_model_t *m = disk_torsion();
+  const double wc = (d_kt - d_id * t_wt * t_wt) / (d_ip * t_wt);
+  double speeds[3] = {0.8 * wc, wc, 1.2 * wc};
+  gr_campbell_t c;
+  assert_int_equal(gr_campbell(m, speeds, 3, 3, &c, NULL), GR_OK);
+  size_t tt = SIZE_MAX;
+  for (size_t t = 0; t < c.n_tracks; t++)
+    if (c.kind[t * 3] == GR_KIND_TORSIONAL)
+      tt = t;
+  assert_true(tt != SIZE_MAX);
+  for (size_t k = 0; k < 3; k++) {
+    assert_int_equal(c.kind[tt * 3 + k], GR_KIND_TORSIONAL);
+    assert_true(fabs(c.f_hz[tt * 3 + k] - t_wt / TWO_PI) < 1e-6 * t_wt / TWO_PI);
+  }
+  for (size_t t = 0; t < c.n_tracks; t++)
+    if (t != tt)
+      for (size_t k = 0; k < 3; k++)
+        assert_int_equal(c.kind[t * 3 + k], GR_KIND_LATERAL);
+  gr_campbell_free(&c);
+  fx_free(m);
+}
+
 static void test_campbell_errors(void **state) {
   (void)state;
   gr_model_t *m = disk();
@@ -188,6 +284,8 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_campbell_disk),
       cmocka_unit_test(test_campbell_exact_grid_crossing),
+      cmocka_unit_test(test_campbell_uncoupled_crossing_on_grid),
+      cmocka_unit_test(test_campbell_uncoupled_crossing_coarse),
       cmocka_unit_test(test_campbell_errors),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

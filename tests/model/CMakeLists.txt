@@ -1,3 +1,5 @@
 gr_test(test_beam SOURCES test_beam.c LIBS gr_model)
 gr_test(test_mesh SOURCES test_mesh.c fixtures.c LIBS gr_model gr_config)
 gr_test(test_assembly SOURCES test_assembly.c fixtures.c LIBS gr_model gr_config)
+gr_test(test_forces SOURCES test_forces.c fixtures.c LIBS gr_model gr_config)
+gr_test(test_iso6336 SOURCES test_iso6336.c LIBS gr_model gr_config)

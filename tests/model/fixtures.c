@@ -56,6 +56,8 @@ size_t fx_gear(gr_system_t *sys, const char *name, size_t shaft, double position
   g->pitch_radius = teeth * module / (2 * cos(helix));
   g->base_radius = g->pitch_radius * cos(g->transverse_pressure_angle);
   g->face_width = 0.02;
+  g->addendum_coefficient = 1.0;
+  g->dedendum_coefficient = 1.25;
   g->mass = mass;
   g->polar_inertia = 0.5 * mass * g->pitch_radius * g->pitch_radius;
   g->diametral_inertia = 0.5 * g->polar_inertia + mass * g->face_width * g->face_width / 12;

@@ -65,10 +65,11 @@ static void test_refinement(void **state) {
   }
   for (int k = 0; k < N_CHECK; ++k) {
     const double ref = wn[3][k];
-    const double d0 = fabs(wn[0][k] - ref) / ref, d1 = fabs(wn[1][k] - ref) / ref, d2 = fabs(wn[2][k] - ref) / ref;
+    const double d0 = fabs(wn[0][k] - ref) / ref, d1 = fabs(wn[1][k] - ref) / ref,
+                 d2 = fabs(wn[2][k] - ref) / ref;
     if (d1 > 1e-3 || d2 > d1 + 1e-12 || d1 > d0 + 1e-12) {
-      print_error("mode %d: 50 mm %.4f, 25 mm %.4f, 12.5 mm %.4f, 6.25 mm %.4f rad/s\n", k + 1, wn[0][k], wn[1][k],
-                  wn[2][k], ref);
+      print_error("mode %d: 50 mm %.4f, 25 mm %.4f, 12.5 mm %.4f, 6.25 mm %.4f rad/s\n", k + 1, wn[0][k],
+                  wn[1][k], wn[2][k], ref);
       fail();
     }
   }

@@ -1,0 +1,83 @@
+/* gearrotor simulate: the time response of a gear model at one operating point.
+ *
+ * Builds  M X'' + (C_struct + W G) X' + K_struct X = f(t, X, X')  from a model and its forces,
+ * starts from the static equilibrium (the mesh closed on its drive flank), integrates through
+ * the transient and records named probes at exact instants: samples_per_rev per driver
+ * revolution, so every samples_per_rev-th sample is a revolution instant (Poincaré sections).
+ */
+#ifndef GEARROTOR_SIMULATE_H
+#define GEARROTOR_SIMULATE_H
+
+#include "gearrotor/core.h"
+#include "gearrotor/forces.h"
+#include "gearrotor/model.h"
+#include "gearrotor/solve.h"
+#include "gearrotor/system.h"
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum {
+  GR_PROBE_DOF = 0,         /* a nodal displacement (m or rad) */
+  GR_PROBE_MESH_DEFLECTION, /* dynamic transmission error: delta = v.X - e(t), m */
+  GR_PROBE_MESH_FORCE,      /* tooth-normal force, N */
+  GR_PROBE_MESH_CONTACT,    /* +1 drive flank, 0 separated, -1 back flank */
+  GR_PROBE_BEARING_FX,      /* radial force of a bearing on its shaft, N */
+  GR_PROBE_BEARING_FY,
+  GR_PROBE_BEARING_CONTACT /* loaded rolling elements, or 1/0 for the clearance laws */
+} gr_probe_kind;
+
+typedef struct {
+  gr_probe_kind kind;
+  size_t index;  /* DOF, mesh or bearing index */
+  char name[96]; /* e.g. "pinion.x", "mesh.dte", "driver-left.fx" */
+  char unit[8];  /* "m", "rad", "N", "1" */
+} gr_probe_t;
+
+typedef struct {
+  double speed;                 /* driver speed, rad/s */
+  gr_forces_options_t forces;   /* which forces act */
+  gr_solver_options_t solver;
+  double transient_revs;        /* discarded driver revolutions */
+  double revs;                  /* recorded driver revolutions */
+  int samples_per_rev;
+  const double *x0, *v0;        /* initial state (n_dof each), or NULL for the static equilibrium */
+} gr_simulate_request_t;
+
+/* A request filled from the study's solver and simulate sections at its operating speed. */
+gr_simulate_request_t gr_simulate_request_default(const gr_system_t *sys);
+
+typedef struct {
+  size_t n_probes;
+  gr_probe_t *probes;
+  size_t n_samples;
+  double *t;       /* n_samples */
+  double *values;  /* n_samples x n_probes, row-major (one row per sample) */
+  size_t n_dof;
+  double *x_final; /* final state, for continuation */
+  double *v_final;
+  gr_solve_stats_t stats;
+  double wall_seconds;
+} gr_simulation_t;
+
+/* The default probes of a model: every gear's six DOF, every mesh's deflection, force and contact
+ * state, every bearing's radial force and contact state. */
+gr_status gr_probes_default(const gr_system_t *sys, const gr_model_t *model, gr_probe_t **probes, size_t *n,
+                            gr_error_t *err);
+
+gr_status gr_simulate(const gr_system_t *sys, const gr_model_t *model, const gr_simulate_request_t *req,
+                      gr_simulation_t *out, gr_error_t *err);
+void gr_simulation_free(gr_simulation_t *sim);
+
+/* RMS about the mean and peak-to-peak of one probe over the recorded samples. */
+double gr_simulation_rms(const gr_simulation_t *sim, size_t probe);
+double gr_simulation_peak_to_peak(const gr_simulation_t *sim, size_t probe);
+double gr_simulation_mean(const gr_simulation_t *sim, size_t probe);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,264 @@
+/* One operating point of a gear model in time: assembly of the second-order system, the start
+ * from static equilibrium, and the recording of probes. */
+#include "gearrotor/simulate.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+gr_simulate_request_t gr_simulate_request_default(const gr_system_t *sys) {
+  gr_simulate_request_t r = {0};
+  r.speed = sys->operating.speed;
+  r.forces = gr_forces_options_default();
+  r.solver = sys->solver;
+  r.transient_revs = sys->simulate.transient_revs;
+  r.revs = sys->simulate.revs;
+  r.samples_per_rev = sys->simulate.samples_per_rev;
+  return r;
+}
+
+static void add_probe(gr_probe_t *p, size_t *n, gr_probe_kind kind, size_t index, const char *owner,
+                      const char *what, const char *unit) {
+  gr_probe_t *q = &p[(*n)++];
+  q->kind = kind;
+  q->index = index;
+  snprintf(q->name, sizeof q->name, "%s.%s", owner, what);
+  snprintf(q->unit, sizeof q->unit, "%s", unit);
+}
+
+gr_status gr_probes_default(const gr_system_t *sys, const gr_model_t *model, gr_probe_t **probes, size_t *n,
+                            gr_error_t *err) {
+  const size_t cap = 6 * sys->n_gears + 3 * sys->n_meshes + 3 * sys->n_bearings;
+  gr_probe_t *p = gr_calloc(cap, sizeof *p, err);
+  if (!p)
+    return GR_E_NOMEM;
+  size_t k = 0;
+  for (size_t g = 0; g < sys->n_gears; ++g)
+    for (int d = 0; d < GR_DOF_PER_NODE; ++d)
+      add_probe(p, &k, GR_PROBE_DOF, gr_dof_index(model->gear_node[g], (gr_dir)d), sys->gears[g].name,
+                gr_dir_name((gr_dir)d), d < 3 ? "m" : "rad");
+  for (size_t m = 0; m < sys->n_meshes; ++m) {
+    add_probe(p, &k, GR_PROBE_MESH_DEFLECTION, m, sys->meshes[m].name, "dte", "m");
+    add_probe(p, &k, GR_PROBE_MESH_FORCE, m, sys->meshes[m].name, "force", "N");
+    add_probe(p, &k, GR_PROBE_MESH_CONTACT, m, sys->meshes[m].name, "contact", "1");
+  }
+  for (size_t b = 0; b < sys->n_bearings; ++b) {
+    add_probe(p, &k, GR_PROBE_BEARING_FX, b, sys->bearings[b].name, "fx", "N");
+    add_probe(p, &k, GR_PROBE_BEARING_FY, b, sys->bearings[b].name, "fy", "N");
+    add_probe(p, &k, GR_PROBE_BEARING_CONTACT, b, sys->bearings[b].name, "contact", "1");
+  }
+  *probes = p;
+  *n = k;
+  return GR_OK;
+}
+
+typedef struct {
+  const gr_forces_t *forces;
+} force_ctx_t;
+
+static void eval_force(void *ctx, double t, const double *x, const double *v, double *out) {
+  gr_forces_eval(((const force_ctx_t *)ctx)->forces, t, x, v, out);
+}
+
+static void eval_tangent(void *ctx, double t, const double *x, const double *v, double *Kt, double *Ct) {
+  gr_forces_tangent(((const force_ctx_t *)ctx)->forces, t, x, v, Kt, Ct);
+}
+
+typedef struct {
+  gr_simulation_t *sim;
+  const gr_forces_t *forces;
+} record_ctx_t;
+
+static double probe_value(const gr_probe_t *p, const gr_forces_t *forces, double t, const double *x,
+                          const double *v) {
+  gr_mesh_state_t ms;
+  gr_bearing_state_t bs;
+  switch (p->kind) {
+  case GR_PROBE_DOF:
+    return x[p->index];
+  case GR_PROBE_MESH_DEFLECTION:
+  case GR_PROBE_MESH_FORCE:
+  case GR_PROBE_MESH_CONTACT:
+    gr_forces_mesh_state(forces, p->index, t, x, v, &ms);
+    return p->kind == GR_PROBE_MESH_DEFLECTION ? ms.deflection
+           : p->kind == GR_PROBE_MESH_FORCE    ? ms.force
+                                               : (double)ms.contact;
+  case GR_PROBE_BEARING_FX:
+  case GR_PROBE_BEARING_FY:
+  case GR_PROBE_BEARING_CONTACT:
+    gr_forces_bearing_state(forces, p->index, t, x, v, &bs);
+    return p->kind == GR_PROBE_BEARING_FX   ? bs.fx
+           : p->kind == GR_PROBE_BEARING_FY ? bs.fy
+                                            : (double)bs.contact;
+  }
+  return NAN;
+}
+
+static int record(void *user, size_t index, double t, const double *x, const double *v) {
+  record_ctx_t *rc = user;
+  gr_simulation_t *sim = rc->sim;
+  sim->t[index] = t;
+  double *row = sim->values + index * sim->n_probes;
+  for (size_t p = 0; p < sim->n_probes; ++p)
+    row[p] = probe_value(&sim->probes[p], rc->forces, t, x, v);
+  return 0;
+}
+
+/* Static equilibrium of the linearised model with every mesh closed on its drive flank: the mesh
+ * force k0 (delta - l_b - e0) must carry the load, so the backlash and the mean transmission error
+ * enter as a preload k0 (l_b + e0) v. */
+static gr_status static_start(const gr_model_t *model, const gr_simulate_request_t *req, double *x,
+                              gr_error_t *err) {
+  const size_t n = model->n_dof;
+  double *f = calloc(n, sizeof *f);
+  if (!f)
+    return gr_error_add(err, GR_E_NOMEM, "out of memory");
+  for (size_t i = 0; i < n; ++i)
+    f[i] = (req->forces.gravity ? model->f_gravity[i] : 0) + (req->forces.torques ? model->f_torque[i] : 0);
+  for (size_t m = 0; m < model->n_meshes; ++m) {
+    const gr_mesh_link_t *l = &model->meshes[m];
+    const double offset =
+        (req->forces.mesh_nonlinear ? l->backlash : 0) + (req->forces.transmission_error ? l->te_mean : 0);
+    for (int a = 0; a < 12; ++a)
+      f[l->dof[a]] += l->stiffness * offset * l->v[a];
+  }
+  gr_status st = gr_model_static(model, f, x, err);
+  free(f);
+  return st;
+}
+
+gr_status gr_simulate(const gr_system_t *sys, const gr_model_t *model, const gr_simulate_request_t *req,
+                      gr_simulation_t *out, gr_error_t *err) {
+  memset(out, 0, sizeof *out);
+  const double rpm = req->speed * 60 / (2 * GR_PI);
+  if (!(req->speed > 0) || !isfinite(req->speed))
+    return gr_error_add(err, GR_E_INPUT, "simulate: the speed must be positive (got %g rpm)", rpm);
+  if (!(req->revs > 0) || !(req->transient_revs >= 0) || req->samples_per_rev < 1)
+    return gr_error_add(
+        err, GR_E_INPUT,
+        "simulate: revs must be > 0, transient_revs >= 0 and samples_per_rev >= 1 (got %g, %g, %d)",
+        req->revs, req->transient_revs, req->samples_per_rev);
+  const double t_rev = 2 * GR_PI / req->speed;
+  const size_t n = model->n_dof;
+  const size_t n_samples = (size_t)llround(req->revs * req->samples_per_rev) + 1;
+  if (n_samples > 50u * 1000 * 1000)
+    return gr_error_add(err, GR_E_INPUT, "simulate: %zu samples requested; at most 5e7", n_samples);
+
+  gr_status st = gr_probes_default(sys, model, &out->probes, &out->n_probes, err);
+  double *C = NULL, *t_out = NULL, *K_split = NULL, *C_split = NULL;
+  gr_forces_t *forces = NULL;
+  if (st != GR_OK)
+    goto fail;
+  out->n_samples = n_samples;
+  out->n_dof = n;
+  out->t = gr_calloc(n_samples, sizeof *out->t, err);
+  out->values = gr_calloc(n_samples * out->n_probes, sizeof *out->values, err);
+  out->x_final = gr_calloc(n, sizeof *out->x_final, err);
+  out->v_final = gr_calloc(n, sizeof *out->v_final, err);
+  C = gr_calloc(n * n, sizeof *C, err);
+  K_split = gr_calloc(n * n, sizeof *K_split, err);
+  C_split = gr_calloc(n * n, sizeof *C_split, err);
+  t_out = gr_calloc(n_samples, sizeof *t_out, err);
+  if (!out->t || !out->values || !out->x_final || !out->v_final || !C || !t_out || !K_split || !C_split) {
+    st = GR_E_NOMEM;
+    goto fail;
+  }
+  st = gr_forces_create(model, req->speed, &req->forces, &forces, err);
+  if (st != GR_OK)
+    goto fail;
+  for (size_t i = 0; i < n * n; ++i) {
+    C[i] = model->C_struct[i] + req->speed * model->G[i];
+    /* The linearised mesh and bearing terms: what the IMEX solver may treat implicitly. */
+    K_split[i] = model->K[i] - model->K_struct[i];
+    C_split[i] = model->C[i] - model->C_struct[i];
+  }
+
+  if (req->x0 && req->v0) {
+    memcpy(out->x_final, req->x0, n * sizeof *out->x_final);
+    memcpy(out->v_final, req->v0, n * sizeof *out->v_final);
+  } else if ((st = static_start(model, req, out->x_final, err)) != GR_OK) {
+    gr_error_add(err, st, "simulate at %.1f rpm: no static equilibrium to start from", rpm);
+    goto fail;
+  }
+  /* Sample k sits at the exact instant (transient + k / samples_per_rev) revolutions. */
+  const double t0 = 0, t_first = req->transient_revs * t_rev;
+  for (size_t k = 0; k < n_samples; ++k)
+    t_out[k] = t_first + (double)k * t_rev / req->samples_per_rev;
+
+  force_ctx_t fctx = {.forces = forces};
+  const gr_ode2_t ode = {.n = n,
+                         .M = model->M,
+                         .C = C,
+                         .K = model->K_struct,
+                         .force = eval_force,
+                         .tangent = eval_tangent,
+                         .ctx = &fctx,
+                         .K_split = K_split,
+                         .C_split = C_split};
+  record_ctx_t rctx = {.sim = out, .forces = forces};
+  struct timespec w0, w1;
+  clock_gettime(CLOCK_MONOTONIC, &w0);
+  st = gr_integrate(&ode, &req->solver, t0, out->x_final, out->v_final, t_out, n_samples, record, &rctx,
+                    &out->stats, err);
+  clock_gettime(CLOCK_MONOTONIC, &w1);
+  out->wall_seconds = (double)(w1.tv_sec - w0.tv_sec) + 1e-9 * (double)(w1.tv_nsec - w0.tv_nsec);
+  if (st != GR_OK) {
+    gr_error_add(err, st, "simulate: failed at the operating point %.1f rpm (solver %s)", rpm,
+                 gr_solver_name(req->solver.kind));
+    goto fail;
+  }
+  gr_forces_free(forces);
+  free(C);
+  free(K_split);
+  free(C_split);
+  free(t_out);
+  return GR_OK;
+fail:
+  gr_forces_free(forces);
+  free(C);
+  free(K_split);
+  free(C_split);
+  free(t_out);
+  gr_simulation_free(out);
+  return st;
+}
+
+void gr_simulation_free(gr_simulation_t *sim) {
+  if (!sim)
+    return;
+  free(sim->probes);
+  free(sim->t);
+  free(sim->values);
+  free(sim->x_final);
+  free(sim->v_final);
+  memset(sim, 0, sizeof *sim);
+}
+
+double gr_simulation_mean(const gr_simulation_t *sim, size_t probe) {
+  double s = 0;
+  for (size_t k = 0; k < sim->n_samples; ++k)
+    s += sim->values[k * sim->n_probes + probe];
+  return sim->n_samples ? s / (double)sim->n_samples : NAN;
+}
+
+double gr_simulation_rms(const gr_simulation_t *sim, size_t probe) {
+  const double mean = gr_simulation_mean(sim, probe);
+  double s = 0;
+  for (size_t k = 0; k < sim->n_samples; ++k) {
+    const double d = sim->values[k * sim->n_probes + probe] - mean;
+    s += d * d;
+  }
+  return sim->n_samples ? sqrt(s / (double)sim->n_samples) : NAN;
+}
+
+double gr_simulation_peak_to_peak(const gr_simulation_t *sim, size_t probe) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (size_t k = 0; k < sim->n_samples; ++k) {
+    const double v = sim->values[k * sim->n_probes + probe];
+    lo = fmin(lo, v);
+    hi = fmax(hi, v);
+  }
+  return sim->n_samples ? hi - lo : NAN;
+}

@@ -1,0 +1,337 @@
+/* Adaptive integrators from SUNDIALS 6.x: ARKODE ERKStep (explicit), ARKODE ARKStep (IMEX: the
+ * linear structure implicit, the force explicit) and CVODE BDF (fully implicit with the tangent).
+ *
+ * Every integrator steps in ONE_STEP mode with the stop time set to the next output time, so the
+ * state can be checked after every step and each output is a step end (ARKODE/CVODE land on
+ * tstop to round-off and return it exactly), never an interpolation across a step.
+ *
+ * Tolerances: positions get atol, velocities atol * w_c with w_c = sqrt(trace(M^-1 K) / n), the
+ * RMS natural frequency (trace(M^-1 K) is the sum of the squared undamped frequencies), floored at
+ * 1 rad/s for systems without stiffness. A velocity error of atol * w_c is what a displacement
+ * error of atol means in a typical mode, so the two halves of the state are weighted alike. */
+#include "solve_internal.h"
+
+#include <arkode/arkode_arkstep.h>
+#include <arkode/arkode_erkstep.h>
+#include <cvode/cvode.h>
+#include <cvode/cvode_ls.h>
+#include <math.h>
+#include <nvector/nvector_serial.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+typedef struct {
+  gr__ode_t *ode;
+  bool bad;     /* a right-hand side came out non-finite */
+  double bad_t; /* ... first at this time */
+  char msg[512];
+} sun_ud_t;
+
+static void err_handler(int code, const char *module, const char *function, char *msg, void *data) {
+  (void)code;
+  sun_ud_t *ud = data;
+  snprintf(ud->msg, sizeof ud->msg, "%s %s: %s", module, function, msg);
+}
+
+/* A non-finite right-hand side is reported as unrecoverable (-1) so the solver stops at once with
+ * the time of the first bad evaluation instead of shrinking the step towards it. */
+static int check_rhs(sun_ud_t *ud, double t, const double *ydot) {
+  if (gr__all_finite(ydot, 2 * ud->ode->n))
+    return 0;
+  if (!ud->bad) {
+    ud->bad = true;
+    ud->bad_t = t;
+  }
+  return -1;
+}
+
+static int rhs_full(realtype t, N_Vector y, N_Vector ydot, void *data) {
+  sun_ud_t *ud = data;
+  double *yd = N_VGetArrayPointer(ydot);
+  gr__ode_rhs(ud->ode, t, N_VGetArrayPointer(y), yd);
+  return check_rhs(ud, t, yd);
+}
+
+static int rhs_implicit(realtype t, N_Vector y, N_Vector ydot, void *data) {
+  sun_ud_t *ud = data;
+  double *yd = N_VGetArrayPointer(ydot);
+  gr__ode_rhs_linear(ud->ode, N_VGetArrayPointer(y), yd);
+  return check_rhs(ud, t, yd);
+}
+
+static int rhs_explicit(realtype t, N_Vector y, N_Vector ydot, void *data) {
+  sun_ud_t *ud = data;
+  double *yd = N_VGetArrayPointer(ydot);
+  gr__ode_rhs_force(ud->ode, t, N_VGetArrayPointer(y), yd);
+  return check_rhs(ud, t, yd);
+}
+
+/* The implicit part of the IMEX split is linear with the constant Jacobian [[0, I], [A_x, A_v]]. */
+static int jac_linear(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *data, N_Vector t1, N_Vector t2,
+                      N_Vector t3) {
+  (void)fy, (void)t1, (void)t2, (void)t3;
+  sun_ud_t *ud = data;
+  (void)t;
+  (void)y;
+  gr__ode_jacobian_implicit(ud->ode, SUNDenseMatrix_Data(J), 2 * ud->ode->n);
+  return 0;
+}
+
+static int jac_full(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *data, N_Vector t1, N_Vector t2,
+                    N_Vector t3) {
+  (void)fy, (void)t1, (void)t2, (void)t3;
+  sun_ud_t *ud = data;
+  gr__ode_jacobian(ud->ode, t, N_VGetArrayPointer(y), true, SUNDenseMatrix_Data(J), 2 * ud->ode->n);
+  return 0;
+}
+
+static double char_frequency(const gr__ode_t *ode) {
+  size_t n = ode->n;
+  double tr = 0.0;
+  for (size_t i = 0; i < n; ++i)
+    tr -= ode->A[i * n + i]; /* A's first block is -M^-1 K */
+  double w = sqrt(fmax(tr / (double)n, 0.0));
+  return fmax(w, 1.0);
+}
+
+gr_status gr__sundials(gr__ode_t *ode, const gr_solver_options_t *opt, double t0, double *x, double *v,
+                       const double *t_out, size_t n_out, gr_output_fn out, void *user,
+                       gr_solve_stats_t *stats, gr_error_t *err) {
+  size_t n = ode->n;
+  sunindextype m = (sunindextype)(2 * n);
+  gr_solver_kind kind = opt->kind;
+  const char *name = gr_solver_name(kind);
+  sun_ud_t ud = {.ode = ode};
+  SUNContext sunctx = NULL;
+  N_Vector y = NULL, atol = NULL;
+  SUNMatrix A = NULL;
+  SUNLinearSolver LS = NULL;
+  void *mem = NULL;
+  gr_status st = GR_OK;
+  int flag = 0;
+
+  if (SUNContext_Create(NULL, &sunctx) != 0)
+    return gr_error_add(err, GR_E_NOMEM, "%s: cannot create the SUNDIALS context", name);
+  y = N_VNew_Serial(m, sunctx);
+  atol = N_VNew_Serial(m, sunctx);
+  if (!y || !atol) {
+    st = gr_error_add(err, GR_E_NOMEM, "%s: out of memory for the state vector", name);
+    goto done;
+  }
+  double *yd = N_VGetArrayPointer(y), *ad = N_VGetArrayPointer(atol);
+  memcpy(yd, x, n * sizeof(double));
+  memcpy(yd + n, v, n * sizeof(double));
+  double wc = char_frequency(ode);
+  for (size_t i = 0; i < n; ++i) {
+    ad[i] = opt->atol;
+    ad[n + i] = opt->atol * wc;
+  }
+
+  bool implicit = kind != GR_SOLVER_ARKODE_ERK;
+  if (implicit) {
+    A = SUNDenseMatrix(m, m, sunctx);
+    LS = A ? SUNLinSol_Dense(y, A, sunctx) : NULL;
+    if (!LS) {
+      st = gr_error_add(err, GR_E_NOMEM, "%s: out of memory for the %ld x %ld Jacobian", name, (long)m,
+                        (long)m);
+      goto done;
+    }
+  }
+
+  /* Setup; any failing call is an internal error (bad argument), not the user's. */
+  int fails = 0;
+  switch (kind) {
+  case GR_SOLVER_ARKODE_ERK:
+    mem = ERKStepCreate(rhs_full, t0, y, sunctx);
+    if (!mem)
+      break;
+    fails |= ERKStepSetUserData(mem, &ud);
+    fails |= ERKStepSetErrHandlerFn(mem, err_handler, &ud);
+    fails |= ERKStepSVtolerances(mem, opt->rtol, atol);
+    /* Order 5 (the default 5(4) pair) is the efficient choice at the tight tolerances used
+     * for reference solutions. */
+    fails |= ERKStepSetOrder(mem, 5);
+    fails |= ERKStepSetMaxNumSteps(mem, opt->max_steps);
+    if (opt->step > 0.0)
+      fails |= ERKStepSetInitStep(mem, opt->step);
+    break;
+  case GR_SOLVER_ARKODE_IMEX:
+    /* Without a force the explicit part is zero: run the implicit tables alone. */
+    mem = ARKStepCreate(ode->sys->force ? rhs_explicit : NULL, rhs_implicit, t0, y, sunctx);
+    if (!mem)
+      break;
+    fails |= ARKStepSetUserData(mem, &ud);
+    fails |= ARKStepSetErrHandlerFn(mem, err_handler, &ud);
+    fails |= ARKStepSVtolerances(mem, opt->rtol, atol);
+    fails |= ARKStepSetLinearSolver(mem, LS, A);
+    fails |= ARKStepSetJacFn(mem, jac_linear);
+    /* fi is linear with a time-independent Jacobian: one Newton iteration per stage is exact. */
+    fails |= ARKStepSetLinear(mem, 0);
+    fails |= ARKStepSetMaxNumSteps(mem, opt->max_steps);
+    if (opt->step > 0.0)
+      fails |= ARKStepSetInitStep(mem, opt->step);
+    break;
+  case GR_SOLVER_CVODE_BDF:
+    mem = CVodeCreate(CV_BDF, sunctx);
+    if (!mem)
+      break;
+    fails |= CVodeInit(mem, rhs_full, t0, y);
+    fails |= CVodeSetUserData(mem, &ud);
+    fails |= CVodeSetErrHandlerFn(mem, err_handler, &ud);
+    fails |= CVodeSVtolerances(mem, opt->rtol, atol);
+    fails |= CVodeSetLinearSolver(mem, LS, A);
+    /* The analytic Jacobian is exact when the force is state independent or comes with its
+     * tangent; a state-dependent force without one gets CVODE's difference quotients. */
+    if (!ode->sys->force || ode->sys->tangent)
+      fails |= CVodeSetJacFn(mem, jac_full);
+    fails |= CVodeSetMaxNumSteps(mem, opt->max_steps);
+    if (opt->step > 0.0)
+      fails |= CVodeSetInitStep(mem, opt->step);
+    break;
+  default:
+    break;
+  }
+  if (!mem || fails) {
+    st = gr_error_add(err, GR_E_INTERNAL, "%s: SUNDIALS setup failed%s%s", name, ud.msg[0] ? ": " : "",
+                      ud.msg);
+    goto done;
+  }
+
+  double t = t0;
+  for (size_t io = 0; io < n_out; ++io) {
+    double t_next = t_out[io];
+    if (t_next > t) {
+      switch (kind) {
+      case GR_SOLVER_ARKODE_ERK:
+        flag = ERKStepSetStopTime(mem, t_next);
+        break;
+      case GR_SOLVER_ARKODE_IMEX:
+        flag = ARKStepSetStopTime(mem, t_next);
+        break;
+      default:
+        flag = CVodeSetStopTime(mem, t_next);
+        break;
+      }
+      if (flag != 0) {
+        st =
+            gr_error_add(err, GR_E_INTERNAL, "%s: cannot set the stop time %.9g s: %s", name, t_next, ud.msg);
+        goto done;
+      }
+      long in_interval = 0;
+      for (;;) {
+        double tret = t, hlast = 0.0;
+        bool at_stop = false;
+        switch (kind) {
+        case GR_SOLVER_ARKODE_ERK:
+          flag = ERKStepEvolve(mem, t_next, y, &tret, ARK_ONE_STEP);
+          at_stop = flag == ARK_TSTOP_RETURN;
+          ERKStepGetLastStep(mem, &hlast);
+          break;
+        case GR_SOLVER_ARKODE_IMEX:
+          flag = ARKStepEvolve(mem, t_next, y, &tret, ARK_ONE_STEP);
+          at_stop = flag == ARK_TSTOP_RETURN;
+          ARKStepGetLastStep(mem, &hlast);
+          break;
+        default:
+          flag = CVode(mem, t_next, y, &tret, CV_ONE_STEP);
+          at_stop = flag == CV_TSTOP_RETURN;
+          CVodeGetLastStep(mem, &hlast);
+          break;
+        }
+        if (flag < 0) {
+          double tcur = tret;
+          if (kind == GR_SOLVER_CVODE_BDF)
+            CVodeGetCurrentTime(mem, &tcur);
+          else if (kind == GR_SOLVER_ARKODE_ERK)
+            ERKStepGetCurrentTime(mem, &tcur);
+          else
+            ARKStepGetCurrentTime(mem, &tcur);
+          if (ud.bad)
+            st = gr_error_add(err, GR_E_NUMERIC,
+                              "non-finite state at t = %.9g s (solver %s, step %ld): the right-hand side "
+                              "became non-finite",
+                              ud.bad_t, name, stats->steps + 1);
+          else
+            st = gr_error_add(err, GR_E_NUMERIC, "%s failed at t = %.9g s (step %ld, flag %d): %s", name,
+                              tcur, stats->steps + 1, flag, ud.msg[0] ? ud.msg : "no message");
+          goto done;
+        }
+        gr__stats_step(stats, hlast);
+        if (!gr__all_finite(yd, (size_t)m)) {
+          st = gr_error_add(err, GR_E_NUMERIC, "non-finite state at t = %.9g s (solver %s, step %ld)", tret,
+                            name, stats->steps);
+          goto done;
+        }
+        if (at_stop || tret >= t_next)
+          break;
+        if (++in_interval >= opt->max_steps) {
+          st =
+              gr_error_add(err, GR_E_NUMERIC,
+                           "%s: %ld steps between %.9g s and %.9g s without reaching the output time (at t = "
+                           "%.9g s, last step %g s); raise max_steps or loosen the tolerances",
+                           name, in_interval, t, t_next, tret, hlast);
+          goto done;
+        }
+      }
+      t = t_next;
+    }
+    memcpy(x, yd, n * sizeof(double));
+    memcpy(v, yd + n, n * sizeof(double));
+    if (out && out(user, io, t_next, x, v)) {
+      stats->stopped = true;
+      break;
+    }
+  }
+
+done:
+  if (mem) {
+    long a1 = 0, a2 = 0, a3 = 0, a4 = 0, a5 = 0, a6 = 0;
+    switch (kind) {
+    case GR_SOLVER_ARKODE_ERK:
+      ERKStepGetNumRhsEvals(mem, &a1);
+      ERKStepGetNumErrTestFails(mem, &a2);
+      stats->rhs_evals = a1;
+      stats->rejected = a2;
+      ERKStepFree(&mem);
+      break;
+    case GR_SOLVER_ARKODE_IMEX:
+      ARKStepGetNumRhsEvals(mem, &a1, &a2);
+      ARKStepGetNumErrTestFails(mem, &a3);
+      ARKStepGetNumStepSolveFails(mem, &a4);
+      ARKStepGetNumNonlinSolvIters(mem, &a5);
+      ARKStepGetNumLinSolvSetups(mem, &a6);
+      stats->rhs_evals = a1 + a2;
+      stats->rejected = a3 + a4;
+      stats->newton_iters = a5;
+      stats->lin_setups = a6;
+      ARKStepGetNumJacEvals(mem, &a1);
+      stats->jac_evals = a1;
+      ARKStepFree(&mem);
+      break;
+    default:
+      CVodeGetNumRhsEvals(mem, &a1);
+      CVodeGetNumLinRhsEvals(mem, &a2);
+      CVodeGetNumErrTestFails(mem, &a3);
+      CVodeGetNumStepSolveFails(mem, &a4);
+      CVodeGetNumNonlinSolvIters(mem, &a5);
+      CVodeGetNumLinSolvSetups(mem, &a6);
+      stats->rhs_evals = a1 + a2;
+      stats->rejected = a3 + a4;
+      stats->newton_iters = a5;
+      stats->lin_setups = a6;
+      CVodeGetNumJacEvals(mem, &a1);
+      stats->jac_evals = a1;
+      CVodeFree(&mem);
+      break;
+    }
+  }
+  SUNLinSolFree(LS);
+  SUNMatDestroy(A);
+  N_VDestroy(y);
+  N_VDestroy(atol);
+  SUNContext_Free(&sunctx);
+  return st;
+}

@@ -1,0 +1,8 @@
+# Solve module: integrators against exact solutions, stability guard, nonlinear (tangent) path,
+# output-time contract. All together run in a few seconds.
+gr_test(test_solve_api SOURCES test_solve_api.c fixtures.c LIBS gr_solve)
+gr_test(test_solve_accuracy SOURCES test_solve_accuracy.c fixtures.c LIBS gr_solve)
+gr_test(test_solve_nonlinear SOURCES test_solve_nonlinear.c LIBS gr_solve)
+# White-box tests of the module internals (Jacobian, substep rule, RHS cost).
+gr_test(test_solve_internal SOURCES test_solve_internal.c LIBS gr_solve)
+target_include_directories(test_solve_internal PRIVATE ${PROJECT_SOURCE_DIR}/src/solve)
