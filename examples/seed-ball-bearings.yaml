@@ -67,8 +67,10 @@ bearings:
   #    K, E the complete elliptic integrals of modulus sqrt(1 - 1/kappa^2))
   #   both contacts in series: K = (K_i^(-2/3) + K_o^(-2/3))^(-3/2) = 2.938e5 N/mm^1.5 = 9.29e9 N/m^1.5
   #   (Hamrock-Brewe's approximate ellipse formulas give 9.39e9 N/m^1.5, 1 % above).
-  # K is along the contact normal; the law applies it to each ball's radial approach delta_j, so a model
-  # that resolves the 40 deg contact angle would use K cos^2.5(alpha) = 4.77e9 N/m^1.5 radially.
+  # That K acts along the contact normal. The bearing law works on each ball's radial approach
+  # delta_j (docs/model.md): a normal approach delta_j cos(alpha) carries Q = K (delta_j cos alpha)^1.5,
+  # whose radial part is Q cos(alpha), so the radial constant the law takes is
+  # K cos^2.5(alpha) = 9.29e9 x 0.5135 = 4.77e9 N/m^1.5.
   - name: driver-left
     shaft: driver
     position: 0 mm              # assumed: bearings at the shaft ends
@@ -78,7 +80,7 @@ bearings:
     pitch_diameter: 38.5 mm     # assumed: 7205 catalogue value
     contact_angle: 40 deg       # assumed: 7205 B catalogue value
     clearance: 10 um            # paper: c_b, radial clearance
-    hertz_constant: 9.29e9 N/m^1.5  # assumed: Harris point contact, computed above
+    hertz_constant: 4.77e9 N/m^1.5  # assumed: Harris point contact, radial, computed above
     stiffness: 1e8 N/m          # paper: k_b, the in-contact stiffness of the linear (modal) analyses
     axial_stiffness: 1e8 N/m    # assumed: one locating bearing per shaft carries the axial mesh force
   - name: driver-right
@@ -90,7 +92,7 @@ bearings:
     pitch_diameter: 38.5 mm     # assumed: 7205 catalogue value
     contact_angle: 40 deg       # assumed: 7205 B catalogue value
     clearance: 10 um            # paper: c_b, radial clearance
-    hertz_constant: 9.29e9 N/m^1.5  # assumed: Harris point contact, computed above
+    hertz_constant: 4.77e9 N/m^1.5  # assumed: Harris point contact, radial, computed above
     stiffness: 1e8 N/m          # paper: k_b, the in-contact stiffness of the linear (modal) analyses
   - name: driven-left
     shaft: driven
@@ -101,7 +103,7 @@ bearings:
     pitch_diameter: 38.5 mm     # assumed: 7205 catalogue value
     contact_angle: 40 deg       # assumed: 7205 B catalogue value
     clearance: 10 um            # paper: c_b, radial clearance
-    hertz_constant: 9.29e9 N/m^1.5  # assumed: Harris point contact, computed above
+    hertz_constant: 4.77e9 N/m^1.5  # assumed: Harris point contact, radial, computed above
     stiffness: 1e8 N/m          # paper: k_b, the in-contact stiffness of the linear (modal) analyses
     axial_stiffness: 1e8 N/m    # assumed: locating bearing of the driven shaft
   - name: driven-right
@@ -113,7 +115,7 @@ bearings:
     pitch_diameter: 38.5 mm     # assumed: 7205 catalogue value
     contact_angle: 40 deg       # assumed: 7205 B catalogue value
     clearance: 10 um            # paper: c_b, radial clearance
-    hertz_constant: 9.29e9 N/m^1.5  # assumed: Harris point contact, computed above
+    hertz_constant: 4.77e9 N/m^1.5  # assumed: Harris point contact, radial, computed above
     stiffness: 1e8 N/m          # paper: k_b, the in-contact stiffness of the linear (modal) analyses
   # Bearing damping and tilting stiffness are 0: assumed, the paper's Rayleigh damping covers dissipation.
 
@@ -156,10 +158,11 @@ model:
   gravity: 9.81 m/s^2           # assumed: horizontal shafts, gravity along -y
 
 solver:
-  method: arkode-imex           # assumed: the paper's RK4 at h = 1e-5 s can exceed its stability limit with
-                                # k_b, k_m ~ 1e8 N/m and fine elements; linear part implicit, contact forces explicit.
-                                # method: rk4 with step: 1e-5 s reproduces the paper's integrator.
-  rtol: 1e-6                    # assumed: default
+  method: newmark               # assumed: the paper's RK4 at h = 1e-5 s is far beyond its stability limit on
+                                # this mesh with the paper's Rayleigh beta (gearrotor reports the limit);
+                                # Newmark-beta, the paper's cross-check, is implicit and steps through contact.
+  step: 1e-5 s                  # paper: h = 1e-5 s (20 steps per mesh period at 6000 rpm)
+  rtol: 1e-6                    # assumed: default, for the adaptive solvers (--solver arkode-imex, cvode-bdf)
   atol: 1e-12                   # assumed: default (SI: m, m/s)
 
 simulate:

@@ -123,10 +123,11 @@ model:
   gravity: 9.81 m/s^2           # assumed: horizontal shafts, gravity along -y
 
 solver:
-  method: arkode-imex           # assumed: the paper's RK4 at h = 1e-5 s can exceed its stability limit with
-                                # k_b, k_m ~ 1e8 N/m and fine elements; linear part implicit, contact forces explicit.
-                                # method: rk4 with step: 1e-5 s reproduces the paper's integrator.
-  rtol: 1e-6                    # assumed: default
+  method: newmark               # assumed: the paper's RK4 at h = 1e-5 s is far beyond its stability limit on
+                                # this mesh with the paper's Rayleigh beta (gearrotor reports the limit);
+                                # Newmark-beta, the paper's cross-check, is implicit and steps through contact.
+  step: 1e-5 s                  # paper: h = 1e-5 s (20 steps per mesh period at 6000 rpm)
+  rtol: 1e-6                    # assumed: default, for the adaptive solvers (--solver arkode-imex, cvode-bdf)
   atol: 1e-12                   # assumed: default (SI: m, m/s)
 
 simulate:

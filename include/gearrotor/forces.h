@@ -64,8 +64,8 @@ typedef struct {
 } gr_mesh_state_t;
 
 typedef struct {
-  double fx, fy;     /* radial force on the shaft, N */
-  int contact;       /* number of loaded rolling elements, or 1/0 for the clearance laws */
+  double fx, fy; /* radial force on the shaft, N */
+  int contact;   /* number of loaded rolling elements, or 1/0 for the clearance laws */
 } gr_bearing_state_t;
 
 void gr_forces_mesh_state(const gr_forces_t *forces, size_t mesh, double t, const double *x, const double *v,

@@ -38,13 +38,13 @@ typedef struct {
 } gr_probe_t;
 
 typedef struct {
-  double speed;                 /* driver speed, rad/s */
-  gr_forces_options_t forces;   /* which forces act */
+  double speed;               /* driver speed, rad/s */
+  gr_forces_options_t forces; /* which forces act */
   gr_solver_options_t solver;
-  double transient_revs;        /* discarded driver revolutions */
-  double revs;                  /* recorded driver revolutions */
+  double transient_revs; /* discarded driver revolutions */
+  double revs;           /* recorded driver revolutions */
   int samples_per_rev;
-  const double *x0, *v0;        /* initial state (n_dof each), or NULL for the static equilibrium */
+  const double *x0, *v0; /* initial state (n_dof each), or NULL for the static equilibrium */
 } gr_simulate_request_t;
 
 /* A request filled from the study's solver and simulate sections at its operating speed. */
@@ -54,8 +54,8 @@ typedef struct {
   size_t n_probes;
   gr_probe_t *probes;
   size_t n_samples;
-  double *t;       /* n_samples */
-  double *values;  /* n_samples x n_probes, row-major (one row per sample) */
+  double *t;      /* n_samples */
+  double *values; /* n_samples x n_probes, row-major (one row per sample) */
   size_t n_dof;
   double *x_final; /* final state, for continuation */
   double *v_final;

@@ -44,15 +44,15 @@ typedef struct {
 typedef int (*gr_output_fn)(void *user, size_t index, double t, const double *x, const double *v);
 
 typedef struct {
-  long steps;          /* accepted steps */
-  long rejected;       /* rejected steps (adaptive) */
+  long steps;    /* accepted steps */
+  long rejected; /* rejected steps (adaptive) */
   long rhs_evals;
-  long jac_evals;      /* Jacobian / tangent evaluations */
-  long newton_iters;   /* nonlinear iterations (implicit methods) */
-  long lin_setups;     /* factorizations */
+  long jac_evals;    /* Jacobian / tangent evaluations */
+  long newton_iters; /* nonlinear iterations (implicit methods) */
+  long lin_setups;   /* factorizations */
   double h_min, h_max, h_last;
   double stability_limit; /* explicit methods: largest stable fixed step estimated, s (0 if n/a) */
-  double omega_max;    /* highest natural frequency used for the estimate, rad/s */
+  double omega_max;       /* highest natural frequency used for the estimate, rad/s */
   bool stopped;
 } gr_solve_stats_t;
 
@@ -80,8 +80,8 @@ gr_status gr_stability_limit(const gr_ode2_t *sys, gr_solver_kind kind, double *
  * tangent is treated as state dependent where it costs little: cvode-bdf then uses difference
  * quotients, newmark still iterates (with the linear iteration matrix). */
 gr_status gr_integrate(const gr_ode2_t *sys, const gr_solver_options_t *opt, double t0, double *x, double *v,
-                       const double *t_out, size_t n_out, gr_output_fn out, void *user, gr_solve_stats_t *stats,
-                       gr_error_t *err);
+                       const double *t_out, size_t n_out, gr_output_fn out, void *user,
+                       gr_solve_stats_t *stats, gr_error_t *err);
 
 #ifdef __cplusplus
 }

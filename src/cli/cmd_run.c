@@ -1,7 +1,9 @@
 #include "cli.h"
+#include "gearrotor/forces.h"
 #include "gearrotor/modal.h"
 
 #include <jansson.h>
+#include <math.h>
 #include <string.h>
 
 const char gr_cli_run_help[] =
@@ -9,12 +11,74 @@ const char gr_cli_run_help[] =
     "\n"
     "Runs a study. With no file it runs the default study shipped with gearrotor, the system of the\n"
     "seed paper (examples/seed-baseline.yaml; override with GEARROTOR_DEFAULT_STUDY).\n"
-    "For now a run is the linear analysis: the model summary, the modes at the operating speed and\n"
-    "the equivalent shaft stiffness beside the paper's value.\n";
+    "For now a run prints the model summary (mesh stiffness and damping as derived, bearing laws and\n"
+    "frequencies), the modes at the operating speed and the equivalent shaft stiffness beside the\n"
+    "paper's value. Time responses: 'gearrotor simulate'.\n";
 
 void gr_cli_print_modes(FILE *out, const gr_system_t *sys, const gr_model_t *model, const gr_modes_t *modes,
                         long count);
 int gr_cli_print_shaft_stiffness(FILE *out, const gr_system_t *sys, json_t *json);
+
+static const char *law_name(gr_bearing_law law) {
+  switch (law) {
+  case GR_BEARING_LINEAR:
+    return "linear";
+  case GR_BEARING_CLEARANCE_AXES:
+    return "clearance (per axis)";
+  case GR_BEARING_CLEARANCE_RADIAL:
+    return "clearance (radial)";
+  case GR_BEARING_BALL:
+    return "ball (Hertz)";
+  }
+  return "?";
+}
+
+/* What the model made of the mesh and bearing inputs: the derived stiffness, its harmonics, the
+ * damping, and the bearing frequencies beside the paper's formula. */
+static void print_nonlinear_elements(const gr_system_t *sys, const gr_model_t *model) {
+  const double w = sys->operating.speed;
+  for (size_t k = 0; k < model->n_meshes; ++k) {
+    const gr_mesh_link_t *l = &model->meshes[k];
+    const gr_mesh_t *mesh = &sys->meshes[l->mesh];
+    printf("Mesh '%s': k0 %.4g N/m (%s), c_m %.4g N s/m (m_e %.4g kg%s), backlash +-%.3g um,\n", mesh->name,
+           l->stiffness, mesh->stiffness_model == GR_MESH_STIFFNESS_ISO6336 ? "ISO 6336-1 method B" : "given",
+           l->damping, l->equivalent_mass, mesh->damping_given ? "" : ", from the damping ratio",
+           l->backlash * 1e6);
+    printf("  mesh frequency %.1f Hz at %.0f rpm (order %g)", l->order * w / (2 * GR_PI),
+           w * GR_RPM_PER_RAD_S, l->order);
+    if (l->n_harmonics) {
+      printf("; stiffness harmonics |k_n|/k0:");
+      for (size_t h = 0; h < l->n_harmonics; ++h)
+        printf(" %.4f", hypot(l->stiffness_cos[h], l->stiffness_sin[h]) / l->stiffness);
+    }
+    printf("\n");
+    if (mesh->stiffness_model == GR_MESH_STIFFNESS_ISO6336) {
+      gr_iso6336_t iso;
+      gr_error_t err;
+      gr_error_init(&err);
+      const gr_gear_t *g1 = &sys->gears[mesh->gear1], *g2 = &sys->gears[mesh->gear2];
+      const double torque =
+          sys->drive.torque * fabs(model->spin_ratio[sys->drive.shaft]) / fabs(model->spin_ratio[g1->shaft]);
+      if (gr_mesh_iso6336(g1, g2, torque, 3, &iso, &err) == GR_OK)
+        printf("  ISO 6336: eps_alpha %.3f, eps_beta %.3f, c' %.2f N/(mm um), c_gamma_alpha %.2f N/(mm um), "
+               "line load %.1f N/mm\n",
+               iso.transverse_contact_ratio, iso.overlap_ratio, iso.c_prime, iso.c_gamma_alpha,
+               iso.line_load);
+    }
+  }
+  for (size_t b = 0; b < model->n_bearings; ++b) {
+    const gr_bearing_link_t *l = &model->bearings[b];
+    const gr_bearing_t *br = &sys->bearings[l->bearing];
+    printf("Bearing '%s': %s", br->name, law_name(l->law));
+    if (l->law == GR_BEARING_CLEARANCE_AXES || l->law == GR_BEARING_CLEARANCE_RADIAL)
+      printf(", clearance %.3g um, contact stiffness %.3g N/m", l->clearance * 1e6, l->contact_stiffness);
+    if (l->law == GR_BEARING_BALL)
+      printf(", %d balls, clearance %.3g um: f_vc = n_b f_cage = %.1f Hz (paper's f_b formula: %.1f Hz)",
+             l->n_balls, l->clearance * 1e6, gr_bearing_vc_frequency(l, w),
+             gr_bearing_paper_frequency(br, fabs(l->spin_ratio) * w));
+    printf("\n");
+  }
+}
 
 int gr_cli_run(int argc, char **argv) {
   const char *file = NULL;
@@ -42,6 +106,8 @@ int gr_cli_run(int argc, char **argv) {
     printf("%s\n", sys.title);
   printf("%zu shafts, %zu gears, %zu bearings, %zu meshes; FE model: %zu nodes, %zu DOF\n\n", sys.n_shafts,
          sys.n_gears, sys.n_bearings, sys.n_meshes, model.n_nodes, model.n_dof);
+  print_nonlinear_elements(&sys, &model);
+  printf("\n");
   gr_modes_t modes = {0};
   gr_error_t err;
   gr_error_init(&err);

@@ -91,8 +91,8 @@ static int parse_args(int argc, char **argv, sim_args_t *a) {
       else if (!strcmp(arg, "--out"))
         a->out = val;
       else if (!(ok = a->have_solver = gr_solver_parse(val, &a->solver)))
-        return gr_cli_usage_error("simulate",
-                                  "--solver: '%s': expected rk4, arkode-erk, arkode-imex, cvode-bdf or newmark", val);
+        return gr_cli_usage_error(
+            "simulate", "--solver: '%s': expected rk4, arkode-erk, arkode-imex, cvode-bdf or newmark", val);
       if (!ok) {
         if (!strcmp(arg, "--speed"))
           fprintf(stderr, "gearrotor simulate: error: --speed must be > 0\n");

@@ -1263,7 +1263,7 @@ static void init_defaults(gr_system_t *sys) {
   sys->options.rotary_inertia = true;
   sys->options.gyroscopic = true;
   sys->options.gravity[1] = -9.81;
-  sys->solver.kind = GR_SOLVER_ARKODE_IMEX;
+  sys->solver.kind = GR_SOLVER_NEWMARK;
   sys->solver.step = 0.0; /* the solver's own default */
   sys->solver.rtol = 1e-6;
   sys->solver.atol = 1e-12;

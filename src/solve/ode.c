@@ -102,8 +102,8 @@ gr_status gr__ode_init(gr__ode_t *ode, const gr_ode2_t *sys, gr_error_t *err) {
     for (int half = 0; half < 2; ++half) {
       const double *S = half == 0 ? sys->K_split : sys->C_split;
       if (S)
-        cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)n, (int)n, (int)n, -1.0, ode->Minv, (int)n, S,
-                    (int)n, 0.0, ode->A_split + half * n * n, (int)n);
+        cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)n, (int)n, (int)n, -1.0, ode->Minv,
+                    (int)n, S, (int)n, 0.0, ode->A_split + half * n * n, (int)n);
     }
     for (size_t i = 0; i < 2 * n * n; ++i)
       ode->A_imp[i] = ode->A[i] + ode->A_split[i];
@@ -150,7 +150,10 @@ void gr__ode_rhs_force(gr__ode_t *ode, double t, const double *y, double *ydot) 
 
 void gr__ode_rhs(gr__ode_t *ode, double t, const double *y, double *ydot) {
   size_t n = ode->n;
-  gr__ode_rhs_linear(ode, y, ydot);
+  /* The whole right-hand side: the structural A, never the IMEX split A_imp. */
+  memcpy(ydot, y + n, n * sizeof(double));
+  cblas_dgemv(CblasColMajor, CblasNoTrans, (int)n, (int)(2 * n), 1.0, ode->A, (int)n, y, 1, 0.0, ydot + n, 1);
+  ode->rhs_evals++;
   if (ode->sys->force) {
     ode->sys->force(ode->sys->ctx, t, y, y + n, ode->f);
     add_minv_f(ode, ode->f, ydot + n);

@@ -12,17 +12,21 @@
 
 #include <stdbool.h>
 #include <stddef.h>
+#include <sundials/sundials_context.h>
+#include <sundials/sundials_linearsolver.h>
+#include <sundials/sundials_matrix.h>
+#include <sundials/sundials_nvector.h>
 
 typedef struct {
   const gr_ode2_t *sys;
   size_t n;
-  double *A;    /* n x 2n, column-major: -[M^-1 K | M^-1 C] */
-  double *Minv; /* n x n, column-major: M^-1 (symmetric) */
+  double *A;       /* n x 2n, column-major: -[M^-1 K | M^-1 C] */
+  double *Minv;    /* n x n, column-major: M^-1 (symmetric) */
   double *A_split; /* n x 2n: -M^-1 [K_split | C_split], or NULL without a split */
   double *A_imp;   /* n x 2n: A + A_split, the IMEX implicit part, or NULL */
-  double *f;    /* n: force work vector */
-  double *Kt;   /* n x n tangent work (NULL without a tangent callback) */
-  double *Ct;   /* n x n */
+  double *f;       /* n: force work vector */
+  double *Kt;      /* n x n tangent work (NULL without a tangent callback) */
+  double *Ct;      /* n x n */
   long rhs_evals;
   long jac_evals;
 } gr__ode_t;
@@ -68,6 +72,11 @@ gr_status gr__newmark(gr__ode_t *ode, const gr_solver_options_t *opt, double t0,
 gr_status gr__sundials(gr__ode_t *ode, const gr_solver_options_t *opt, double t0, double *x, double *v,
                        const double *t_out, size_t n_out, gr_output_fn out, void *user,
                        gr_solve_stats_t *stats, gr_error_t *err);
+
+/* A direct SUNLinearSolver for a square SUNDenseMatrix matching the serial vector y: LAPACK dgetrf in
+ * setup (in place, as SUNLinSol_Dense) and dgetrs in solve; nothing is allocated after creation.
+ * NULL on a mismatch or without memory. Free with SUNLinSolFree. */
+SUNLinearSolver gr__sunlinsol_lapack_dense(N_Vector y, SUNMatrix A, SUNContext sunctx);
 
 /* Records a step of size h in the stats (h_min, h_max, h_last). */
 void gr__stats_step(gr_solve_stats_t *stats, double h);

@@ -133,7 +133,7 @@ gr_status gr__sundials(gr__ode_t *ode, const gr_solver_options_t *opt, double t0
   bool implicit = kind != GR_SOLVER_ARKODE_ERK;
   if (implicit) {
     A = SUNDenseMatrix(m, m, sunctx);
-    LS = A ? SUNLinSol_Dense(y, A, sunctx) : NULL;
+    LS = A ? gr__sunlinsol_lapack_dense(y, A, sunctx) : NULL;
     if (!LS) {
       st = gr_error_add(err, GR_E_NOMEM, "%s: out of memory for the %ld x %ld Jacobian", name, (long)m,
                         (long)m);
@@ -159,17 +159,29 @@ gr_status gr__sundials(gr__ode_t *ode, const gr_solver_options_t *opt, double t0
       fails |= ERKStepSetInitStep(mem, opt->step);
     break;
   case GR_SOLVER_ARKODE_IMEX:
-    /* Without a force the explicit part is zero: run the implicit tables alone. */
-    mem = ARKStepCreate(ode->sys->force ? rhs_explicit : NULL, rhs_implicit, t0, y, sunctx);
-    if (!mem)
-      break;
+    if (ode->sys->force && ode->sys->tangent) {
+      /* State-dependent contact forces: a gap opening in a clearance or the backlash leaves a
+       * stiff remainder on the explicit side that would cap the step at the contact stiffness'
+       * stability limit; run ARKStep fully implicit (DIRK) on the whole right-hand side with the
+       * analytic tangent instead. */
+      mem = ARKStepCreate(NULL, rhs_full, t0, y, sunctx);
+      if (!mem)
+        break;
+      fails |= ARKStepSetLinearSolver(mem, LS, A);
+      fails |= ARKStepSetJacFn(mem, jac_full);
+    } else {
+      /* Without a force the explicit part is zero: run the implicit tables alone. */
+      mem = ARKStepCreate(ode->sys->force ? rhs_explicit : NULL, rhs_implicit, t0, y, sunctx);
+      if (!mem)
+        break;
+      fails |= ARKStepSetLinearSolver(mem, LS, A);
+      fails |= ARKStepSetJacFn(mem, jac_linear);
+      /* fi is linear with a time-independent Jacobian: one Newton iteration per stage is exact. */
+      fails |= ARKStepSetLinear(mem, 0);
+    }
     fails |= ARKStepSetUserData(mem, &ud);
     fails |= ARKStepSetErrHandlerFn(mem, err_handler, &ud);
     fails |= ARKStepSVtolerances(mem, opt->rtol, atol);
-    fails |= ARKStepSetLinearSolver(mem, LS, A);
-    fails |= ARKStepSetJacFn(mem, jac_linear);
-    /* fi is linear with a time-independent Jacobian: one Newton iteration per stage is exact. */
-    fails |= ARKStepSetLinear(mem, 0);
     fails |= ARKStepSetMaxNumSteps(mem, opt->max_steps);
     if (opt->step > 0.0)
       fails |= ARKStepSetInitStep(mem, opt->step);

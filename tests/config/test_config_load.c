@@ -126,8 +126,8 @@ static void test_seed_baseline(void **state) {
     assert_true(bi->ball_diameter == 0.0 && bi->hertz_constant == 0.0);
   }
 
-  assert_int_equal(sys.solver.kind, GR_SOLVER_ARKODE_IMEX);
-  assert_true(sys.solver.step == 0.0);
+  assert_int_equal(sys.solver.kind, GR_SOLVER_NEWMARK);
+  assert_true(sys.solver.step == 1e-5);
   assert_close(sys.solver.rtol, 1e-6, 0, "rtol");
   assert_close(sys.solver.atol, 1e-12, 0, "atol");
   assert_int_equal(sys.solver.max_steps, 0);
@@ -187,7 +187,7 @@ static void test_seed_flexible(void **state) {
   assert_close(sys.bearings[3].clearance, 10e-6, 1e-12, "clearance");
   assert_close(sys.meshes[0].backlash, 40e-6, 1e-12, "backlash");
   assert_int_equal(sys.meshes[0].n_harmonics, 3);
-  assert_int_equal(sys.solver.kind, GR_SOLVER_ARKODE_IMEX);
+  assert_int_equal(sys.solver.kind, GR_SOLVER_NEWMARK);
   gr_system_free(&sys);
 }
 
@@ -205,7 +205,7 @@ static void test_seed_ball_bearings(void **state) {
     assert_close(b->pitch_diameter, 38.5e-3, 1e-12, "pitch diameter");
     assert_close(b->contact_angle, 40.0 * DEG, 1e-12, "contact angle");
     assert_close(b->clearance, 10e-6, 1e-12, "clearance");
-    assert_close(b->hertz_constant, 9.29e9, 1e-12, "Hertz constant");
+    assert_close(b->hertz_constant, 4.77e9, 1e-12, "Hertz constant");
     assert_true(b->contact_stiffness == 0.0); /* a clearance-law key only */
     assert_close(b->kxx, 1e8, 0, "linear stiffness kept");
   }
@@ -354,7 +354,7 @@ static void test_defaults(void **state) {
   assert_true(br->ball_diameter == 0.0 && br->pitch_diameter == 0.0 && br->contact_angle == 0.0);
   assert_true(br->hertz_constant == 0.0);
   /* No solver or simulate section: the defaults. */
-  assert_int_equal(sys.solver.kind, GR_SOLVER_ARKODE_IMEX);
+  assert_int_equal(sys.solver.kind, GR_SOLVER_NEWMARK);
   assert_true(sys.solver.step == 0.0 && sys.solver.max_steps == 0);
   assert_close(sys.solver.rtol, 1e-6, 0, "rtol default");
   assert_close(sys.solver.atol, 1e-12, 0, "atol default");

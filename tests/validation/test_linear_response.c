@@ -34,7 +34,8 @@ static void harmonic_response(const gr_model_t *m, const gr_unbalance_t *u, doub
   b[gr_dof_index(u->node, GR_DIR_X)] = u->me * w * w * ph;
   b[gr_dof_index(u->node, GR_DIR_Y)] = u->me * w * w * (-I * s) * ph;
   lapack_int *piv = calloc(n, sizeof *piv);
-  lapack_int info = LAPACKE_zgesv(LAPACK_COL_MAJOR, (lapack_int)n, 1, A, (lapack_int)n, piv, b, (lapack_int)n);
+  lapack_int info =
+      LAPACKE_zgesv(LAPACK_COL_MAJOR, (lapack_int)n, 1, A, (lapack_int)n, piv, b, (lapack_int)n);
   assert_int_equal(info, 0);
   for (size_t i = 0; i < n; ++i)
     U[i] = b[i];
@@ -86,7 +87,8 @@ static void check_speed(gr_solver_kind solver, double rpm) {
     print_error("%s\n", err.text);
   assert_int_equal(st, GR_OK);
 
-  print_message("%s: %ld steps, %ld linear setups, %.2f s\n", gr_solver_name(solver), sim.stats.steps, sim.stats.lin_setups, sim.wall_seconds);
+  print_message("%s: %ld steps, %ld linear setups, %.2f s\n", gr_solver_name(solver), sim.stats.steps,
+                sim.stats.lin_setups, sim.wall_seconds);
   /* Pinion x and y, and the wheel's x (reached only through the mesh). */
   const size_t n_used = sim.n_samples - 1; /* exactly 2 periods */
   const size_t probes[3] = {0, 1, 6};
@@ -95,11 +97,11 @@ static void check_speed(gr_solver_kind solver, double rpm) {
     assert_int_equal(p->kind, GR_PROBE_DOF);
     const double complex want = U[p->index], got = fourier(&sim, probes[i], W, n_used);
     const double rel = cabs(got - want) / cabs(want);
-    print_message("%s at %.0f rpm (%s): |U| %.6e m, frequency domain %.6e m, complex rel. diff %.2e\n", p->name, rpm,
-                  gr_solver_name(solver), cabs(got), cabs(want), rel);
+    print_message("%s at %.0f rpm (%s): |U| %.6e m, frequency domain %.6e m, complex rel. diff %.2e\n",
+                  p->name, rpm, gr_solver_name(solver), cabs(got), cabs(want), rel);
     if (!(fabs(cabs(got) - cabs(want)) <= 5e-3 * cabs(want)) || rel > 1e-2) {
-      print_error("%s at %.0f rpm (%s): |U| %.6e m vs frequency domain %.6e m (complex rel. diff %.2e)\n", p->name,
-                  rpm, gr_solver_name(solver), cabs(got), cabs(want), rel);
+      print_error("%s at %.0f rpm (%s): |U| %.6e m vs frequency domain %.6e m (complex rel. diff %.2e)\n",
+                  p->name, rpm, gr_solver_name(solver), cabs(got), cabs(want), rel);
       fail();
     }
   }
