@@ -20,11 +20,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 typedef struct {
   gr__ode_t *ode;
+  double *J;    /* 2n x 2n saved Jacobian of the linear-system function */
+  bool J_full;  /* J is the whole system's (with the tangent), not the IMEX implicit part's */
+  bool J_valid; /* J has been evaluated */
+  long jac_evals;
   bool bad;     /* a right-hand side came out non-finite */
   double bad_t; /* ... first at this time */
   char msg[512];
@@ -69,23 +72,54 @@ static int rhs_explicit(realtype t, N_Vector y, N_Vector ydot, void *data) {
   return check_rhs(ud, t, yd);
 }
 
-/* The implicit part of the IMEX split is linear with the constant Jacobian [[0, I], [A_x, A_v]]. */
-static int jac_linear(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *data, N_Vector t1, N_Vector t2,
-                      N_Vector t3) {
-  (void)fy, (void)t1, (void)t2, (void)t3;
-  sun_ud_t *ud = data;
-  (void)t;
-  (void)y;
-  gr__ode_jacobian_implicit(ud->ode, SUNDenseMatrix_Data(J), 2 * ud->ode->n);
+/* The Newton matrix A = I - gamma J, formed by the integrators' linear-system function. SUNDIALS'
+ * default copies its saved Jacobian into A and then scales it and adds I, two sweeps over 2n x 2n;
+ * here the known top block rows [0, I] of J are written directly and only the lower half is read:
+ * A = [[I, -gamma I], [-gamma Jx, I - gamma Jv]], bit for bit what the default forms (so the
+ * structured path of gr__sunlinsol_lapack_dense recognizes it). The Jacobian itself is
+ * re-evaluated only when the integrator asks for it (jok false): the IMEX implicit part's is
+ * constant, the whole system's changes with the tangent. */
+static int linsys(sun_ud_t *ud, double t, N_Vector y, SUNMatrix A, booleantype jok, booleantype *jcur,
+                  double gamma) {
+  gr__ode_t *ode = ud->ode;
+  const size_t n = ode->n, ld = 2 * n;
+  if (!jok || !ud->J_valid) {
+    if (ud->J_full)
+      gr__ode_jacobian(ode, t, N_VGetArrayPointer(y), true, ud->J, ld);
+    else
+      gr__ode_jacobian_implicit(ode, ud->J, ld);
+    if (!gr__all_finite(ud->J, ld * ld))
+      return -1;
+    ud->J_valid = true;
+    ud->jac_evals++;
+    *jcur = SUNTRUE;
+  } else {
+    *jcur = SUNFALSE;
+  }
+  double *a = SUNDenseMatrix_Data(A);
+  for (size_t j = 0; j < ld; ++j) {
+    double *col = a + j * ld;
+    const double *jl = ud->J + j * ld + n;
+    memset(col, 0, n * sizeof(double));
+    col[j < n ? j : j - n] = j < n ? 1.0 : -gamma;
+    for (size_t i = 0; i < n; ++i)
+      col[n + i] = -gamma * jl[i];
+    if (j >= n)
+      col[j] += 1.0;
+  }
   return 0;
 }
 
-static int jac_full(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *data, N_Vector t1, N_Vector t2,
-                    N_Vector t3) {
+static int linsys_ark(realtype t, N_Vector y, N_Vector fy, SUNMatrix A, SUNMatrix M, booleantype jok,
+                      booleantype *jcur, realtype gamma, void *data, N_Vector t1, N_Vector t2, N_Vector t3) {
+  (void)fy, (void)M, (void)t1, (void)t2, (void)t3;
+  return linsys(data, t, y, A, jok, jcur, gamma);
+}
+
+static int linsys_cv(realtype t, N_Vector y, N_Vector fy, SUNMatrix A, booleantype jok, booleantype *jcur,
+                     realtype gamma, void *data, N_Vector t1, N_Vector t2, N_Vector t3) {
   (void)fy, (void)t1, (void)t2, (void)t3;
-  sun_ud_t *ud = data;
-  gr__ode_jacobian(ud->ode, t, N_VGetArrayPointer(y), true, SUNDenseMatrix_Data(J), 2 * ud->ode->n);
-  return 0;
+  return linsys(data, t, y, A, jok, jcur, gamma);
 }
 
 static double char_frequency(const gr__ode_t *ode) {
@@ -134,7 +168,8 @@ gr_status gr__sundials(gr__ode_t *ode, const gr_solver_options_t *opt, double t0
   if (implicit) {
     A = SUNDenseMatrix(m, m, sunctx);
     LS = A ? gr__sunlinsol_lapack_dense(y, A, sunctx) : NULL;
-    if (!LS) {
+    ud.J = malloc((size_t)m * (size_t)m * sizeof(double));
+    if (!LS || !ud.J) {
       st = gr_error_add(err, GR_E_NOMEM, "%s: out of memory for the %ld x %ld Jacobian", name, (long)m,
                         (long)m);
       goto done;
@@ -168,14 +203,21 @@ gr_status gr__sundials(gr__ode_t *ode, const gr_solver_options_t *opt, double t0
       if (!mem)
         break;
       fails |= ARKStepSetLinearSolver(mem, LS, A);
-      fails |= ARKStepSetJacFn(mem, jac_full);
+      ud.J_full = true;
+      fails |= ARKStepSetLinSysFn(mem, linsys_ark);
+      /* ARKODE by default scales the Newton correction by 2 / (1 + gamma / gamma_setup) while the
+       * Newton matrix is kept across steps; with the tangent switching at contact that heuristic
+       * lets Newton settle on inaccurate stages (the impact oscillator of test_solve_nonlinear
+       * ends 1e-3 off the reference; the seed's orbit 1e-4). Without it the result matches a
+       * setup on every step, at a few percent more Newton iterations. */
+      fails |= ARKStepSetLinearSolutionScaling(mem, SUNFALSE);
     } else {
       /* Without a force the explicit part is zero: run the implicit tables alone. */
       mem = ARKStepCreate(ode->sys->force ? rhs_explicit : NULL, rhs_implicit, t0, y, sunctx);
       if (!mem)
         break;
       fails |= ARKStepSetLinearSolver(mem, LS, A);
-      fails |= ARKStepSetJacFn(mem, jac_linear);
+      fails |= ARKStepSetLinSysFn(mem, linsys_ark);
       /* fi is linear with a time-independent Jacobian: one Newton iteration per stage is exact. */
       fails |= ARKStepSetLinear(mem, 0);
     }
@@ -197,8 +239,10 @@ gr_status gr__sundials(gr__ode_t *ode, const gr_solver_options_t *opt, double t0
     fails |= CVodeSetLinearSolver(mem, LS, A);
     /* The analytic Jacobian is exact when the force is state independent or comes with its
      * tangent; a state-dependent force without one gets CVODE's difference quotients. */
-    if (!ode->sys->force || ode->sys->tangent)
-      fails |= CVodeSetJacFn(mem, jac_full);
+    if (!ode->sys->force || ode->sys->tangent) {
+      ud.J_full = true;
+      fails |= CVodeSetLinSysFn(mem, linsys_cv);
+    }
     fails |= CVodeSetMaxNumSteps(mem, opt->max_steps);
     if (opt->step > 0.0)
       fails |= CVodeSetInitStep(mem, opt->step);
@@ -319,8 +363,7 @@ done:
       stats->rejected = a3 + a4;
       stats->newton_iters = a5;
       stats->lin_setups = a6;
-      ARKStepGetNumJacEvals(mem, &a1);
-      stats->jac_evals = a1;
+      stats->jac_evals = ud.jac_evals;
       ARKStepFree(&mem);
       break;
     default:
@@ -334,14 +377,15 @@ done:
       stats->rejected = a3 + a4;
       stats->newton_iters = a5;
       stats->lin_setups = a6;
-      CVodeGetNumJacEvals(mem, &a1);
-      stats->jac_evals = a1;
+      CVodeGetNumJacEvals(mem, &a1); /* difference quotients without the analytic Jacobian */
+      stats->jac_evals = ud.jac_evals + a1;
       CVodeFree(&mem);
       break;
     }
   }
   SUNLinSolFree(LS);
   SUNMatDestroy(A);
+  free(ud.J);
   N_VDestroy(y);
   N_VDestroy(atol);
   SUNContext_Free(&sunctx);

@@ -6,3 +6,6 @@ gr_test(test_solve_nonlinear SOURCES test_solve_nonlinear.c LIBS gr_solve)
 # White-box tests of the module internals (Jacobian, substep rule, RHS cost).
 gr_test(test_solve_internal SOURCES test_solve_internal.c LIBS gr_solve)
 target_include_directories(test_solve_internal PRIVATE ${PROJECT_SOURCE_DIR}/src/solve)
+# The LAPACK dense SUNLinearSolver against SUNDIALS' own dense solver.
+gr_test(test_solve_linsol SOURCES test_solve_linsol.c LIBS gr_solve)
+target_include_directories(test_solve_linsol PRIVATE ${PROJECT_SOURCE_DIR}/src/solve)

@@ -40,9 +40,8 @@ static void setup(fixture_t *fx, double element_length) {
   double *A = malloc(n * n * sizeof *A), *B = malloc(n * n * sizeof *B), *w = malloc(n * sizeof *w);
   memcpy(A, fx->model.K, n * n * sizeof *A);
   memcpy(B, fx->model.M, n * n * sizeof *B);
-  assert_int_equal(LAPACKE_dsygvd(LAPACK_COL_MAJOR, 1, 'V', 'U', (lapack_int)n, A, (lapack_int)n, B,
-                                  (lapack_int)n, w),
-                   0);
+  assert_int_equal(
+      LAPACKE_dsygvd(LAPACK_COL_MAJOR, 1, 'V', 'U', (lapack_int)n, A, (lapack_int)n, B, (lapack_int)n, w), 0);
   /* Exactly one rigid mode: eigenvalue at round-off, the next one a real mode (> 1 (rad/s)^2). */
   assert_true(w[0] < 1e-10 * w[n - 1] && w[1] > 1.0);
   fx->phi = malloc(n * sizeof *fx->phi);

@@ -92,7 +92,8 @@ static void test_agreement(void **state) {
   const size_t px = probe(&nm, "pinion.x");
   const double spread = gr_simulation_peak_to_peak(&nm, px);
   for (size_t k = SPR; k < nm.n_samples; ++k)
-    assert_true(fabs(nm.values[k * nm.n_probes + px] - nm.values[(k - SPR) * nm.n_probes + px]) < 1e-3 * spread);
+    assert_true(fabs(nm.values[k * nm.n_probes + px] - nm.values[(k - SPR) * nm.n_probes + px]) <
+                1e-3 * spread);
 
   run(&fx, GR_SOLVER_RK4, 5e-6, 150, NULL, NULL, &rk);
   compare(&nm, &rk, "rk4");
