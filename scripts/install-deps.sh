@@ -11,6 +11,7 @@ packages=(
   liblapacke-dev libopenblas-dev   # dense linear algebra (eigenproblems, solves)
   libjansson-dev       # JSON output
   libsundials-dev      # time integration (ARKODE, CVODE)
+  libfftw3-dev         # spectra
   libcmocka-dev        # unit tests
   clang-format         # one code style, checked by the test command
   time                 # GNU time -v for bench/run.sh

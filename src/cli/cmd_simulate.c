@@ -196,6 +196,13 @@ int gr_cli_simulate(int argc, char **argv) {
     rc = gr_status_exit_code(st);
     goto done;
   }
+  if (req.solver.kind == GR_SOLVER_RK4 && sim.stats.stability_limit > 0 &&
+      req.solver.step > sim.stats.stability_limit)
+    fprintf(stderr,
+            "gearrotor simulate: warning: rk4 step %g s is beyond the stability limit %g s "
+            "(allow_unstable_step); "
+            "the result is not to be trusted\n",
+            req.solver.step, sim.stats.stability_limit);
   if (a.out && (rc = write_csv(a.out, &sim)) != 0)
     goto done;
   if (a.json) {

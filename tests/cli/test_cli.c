@@ -7,6 +7,7 @@
 #include <cmocka.h>
 #include <jansson.h>
 #include <math.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -143,11 +144,44 @@ static void test_check_examples(void **state) {
   }
 }
 
+static void test_simulate(void **state) {
+  (void)state;
+  run_t r = run("simulate " EXAMPLE("seed-baseline.yaml") " --speed 3000 --revs 1 --transient-revs 0.5 "
+                                                          "--samples-per-rev 8 --json");
+  assert_int_equal(r.status, 0);
+  json_error_t e;
+  json_t *root = json_loads(r.out, 0, &e);
+  assert_non_null(root);
+  assert_string_equal(json_string_value(json_object_get(root, "solver")), "newmark");
+  assert_int_equal(json_integer_value(json_object_get(root, "samples")), 9);
+  json_t *probes = json_object_get(root, "probes");
+  size_t i;
+  json_t *p;
+  bool saw_dte = false;
+  json_array_foreach(probes, i, p) {
+    const char *name = json_string_value(json_object_get(p, "name"));
+    assert_true(isfinite(json_number_value(json_object_get(p, "rms"))));
+    if (strcmp(name, "mesh.dte") == 0) {
+      saw_dte = true;
+      /* Closed on the drive flank: the backlash (40 um) plus the load deflection. */
+      const double mean = json_number_value(json_object_get(p, "mean"));
+      assert_true(mean > 40e-6 && mean < 50e-6);
+    }
+  }
+  assert_true(saw_dte);
+  json_decref(root);
+  free(r.out);
+  /* The paper's RK4 step on the fine mesh is refused (bad input, exit 2), not run into NaN. */
+  r = run("simulate " EXAMPLE("seed-baseline.yaml") " --solver rk4 --revs 1 --transient-revs 0");
+  assert_int_equal(r.status, 2);
+  free(r.out);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_help),           cmocka_unit_test(test_usage_errors),
       cmocka_unit_test(test_modes_json),     cmocka_unit_test(test_campbell_json),
-      cmocka_unit_test(test_check_examples),
+      cmocka_unit_test(test_check_examples), cmocka_unit_test(test_simulate),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
