@@ -17,6 +17,7 @@ static const gr_cli_command_t commands[] = {
      gr_cli_campbell},
     {"simulate", "nonlinear time response at one speed (probes, RMS, CSV)", gr_cli_simulate_help,
      gr_cli_simulate},
+    {"sweep", "speed sweep of the time response: bifurcation-diagram data", gr_cli_sweep_help, gr_cli_sweep},
     {"static", "static deflection under gravity and drive torque; shaft stiffness", gr_cli_static_help,
      gr_cli_static},
 };
