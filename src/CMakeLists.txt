@@ -16,8 +16,8 @@ gr_module(core DEPS ${GR_LIBM})
 gr_module(config DEPS gr_core PkgConfig::GR_YAML)
 gr_module(model DEPS gr_core PkgConfig::GR_LAPACKE PkgConfig::GR_BLAS)
 gr_module(modal DEPS gr_model PkgConfig::GR_LAPACKE PkgConfig::GR_BLAS Threads::Threads)
-gr_module(study DEPS gr_solve gr_model)
-gr_module(analysis DEPS gr_core PkgConfig::GR_FFTW PkgConfig::GR_LAPACKE PkgConfig::GR_BLAS)
+gr_module(study DEPS gr_solve gr_analysis gr_model)
+gr_module(analysis DEPS gr_core PkgConfig::GR_FFTW PkgConfig::GR_LAPACKE PkgConfig::GR_BLAS Threads::Threads)
 gr_module(solve DEPS gr_model PkgConfig::GR_LAPACKE PkgConfig::GR_BLAS SUNDIALS::arkode_shared
           SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
           SUNDIALS::sunlinsoldense_shared)

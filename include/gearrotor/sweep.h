@@ -10,6 +10,7 @@
 #ifndef GEARROTOR_SWEEP_H
 #define GEARROTOR_SWEEP_H
 
+#include "gearrotor/classify.h"
 #include "gearrotor/core.h"
 #include "gearrotor/model.h"
 #include "gearrotor/simulate.h"
@@ -39,12 +40,15 @@ typedef struct {
 gr_sweep_request_t gr_sweep_request_default(const gr_system_t *sys, double from, double to, double step);
 
 typedef struct {
-  double speed;            /* rad/s */
-  gr_status status;        /* GR_OK, or the failure of this point */
-  char message[512];       /* the failure, with the operating point and time */
+  double speed;                   /* rad/s */
+  gr_status status;               /* GR_OK, or the failure of this point */
+  char message[512];              /* the failure, with the operating point and time */
   double mean, rms, peak_to_peak; /* of the probe over the recorded revolutions */
   size_t n_strobe;
-  double *strobe;          /* probe at the stroboscopic instants */
+  double *strobe;       /* probe at the stroboscopic instants */
+  gr_state_label label; /* from the stroboscopic recurrence (classify.h); more indicators to come */
+  size_t period;        /* N of a period-N motion, else 0 */
+  char evidence[256];   /* the classifier's one-line summary */
   double wall_seconds;
 } gr_sweep_point_t;
 

@@ -55,6 +55,13 @@ bool gr_cli_parse_count(const char *option, const char *text, long min, long max
 /* Prints "gearrotor CMD: error: ..." and a hint to --help; returns GR_EXIT_USAGE. */
 int gr_cli_usage_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
+/* Output files are written beside their target and renamed into place when complete, so a
+ * failed run never leaves a file that looks whole. gr_cli_atomic_open fills tmp (>= GR_PATH_MAX + 8
+ * bytes); gr_cli_atomic_commit closes, checks for write errors and renames, or removes the
+ * temporary file. Both print the error (naming cmd and path) and return 4 on failure. */
+FILE *gr_cli_atomic_open(const char *cmd, const char *path, char *tmp, size_t tmp_len);
+int gr_cli_atomic_commit(const char *cmd, FILE *f, const char *tmp, const char *path);
+
 /* True when the argument asks for help. */
 bool gr_cli_is_help(const char *arg);
 

@@ -89,12 +89,9 @@ static const char *excitation_name(const gr_system_t *sys, const gr_critical_t *
 
 static int write_csv(const char *path, const gr_campbell_t *c) {
   char tmp[GR_PATH_MAX + 8];
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
-  FILE *f = fopen(tmp, "w");
-  if (!f) {
-    perror(path);
+  FILE *f = gr_cli_atomic_open("campbell", path, tmp, sizeof tmp);
+  if (!f)
     return 4;
-  }
   fprintf(f, "speed_rpm");
   for (size_t t = 0; t < c->n_tracks; ++t)
     fprintf(f, ",mode%zu_f_hz,mode%zu_zeta,mode%zu_whirl", t + 1, t + 1, t + 1);
@@ -107,12 +104,7 @@ static int write_csv(const char *path, const gr_campbell_t *c) {
     }
     fputc('\n', f);
   }
-  if (fclose(f) != 0 || rename(tmp, path) != 0) {
-    perror(path);
-    remove(tmp);
-    return 4;
-  }
-  return 0;
+  return gr_cli_atomic_commit("campbell", f, tmp, path);
 }
 
 int gr_cli_campbell(int argc, char **argv) {

@@ -132,12 +132,9 @@ void gr_cli_print_modes(FILE *out, const gr_system_t *sys, const gr_model_t *mod
 static int write_shapes(const char *path, const gr_system_t *sys, const gr_model_t *model,
                         const gr_modes_t *modes, long count) {
   char tmp[GR_PATH_MAX + 8];
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
-  FILE *f = fopen(tmp, "w");
-  if (!f) {
-    fprintf(stderr, "gearrotor modes: error: %s: cannot write (%s)\n", path, strerror(errno));
+  FILE *f = gr_cli_atomic_open("modes", path, tmp, sizeof tmp);
+  if (!f)
     return 4;
-  }
   size_t last = 0;
   long shown = 0;
   for (size_t i = 0; i < modes->n_modes; ++i) {
@@ -163,12 +160,7 @@ static int write_shapes(const char *path, const gr_system_t *sys, const gr_model
     }
     fputc('\n', f);
   }
-  if (fclose(f) != 0 || rename(tmp, path) != 0) {
-    fprintf(stderr, "gearrotor modes: error: %s: cannot write (%s)\n", path, strerror(errno));
-    remove(tmp);
-    return 4;
-  }
-  return 0;
+  return gr_cli_atomic_commit("modes", f, tmp, path);
 }
 
 int gr_cli_modes(int argc, char **argv) {

@@ -114,12 +114,9 @@ static int parse_args(int argc, char **argv, sim_args_t *a) {
 /* CSV beside the target, renamed into place when complete. */
 static int write_csv(const char *path, const gr_simulation_t *sim) {
   char tmp[GR_PATH_MAX + 8];
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
-  FILE *f = fopen(tmp, "w");
-  if (!f) {
-    fprintf(stderr, "gearrotor simulate: error: %s: cannot write (%s)\n", path, strerror(errno));
+  FILE *f = gr_cli_atomic_open("simulate", path, tmp, sizeof tmp);
+  if (!f)
     return 4;
-  }
   fprintf(f, "time [s]");
   for (size_t p = 0; p < sim->n_probes; ++p)
     fprintf(f, ",%s [%s]", sim->probes[p].name, sim->probes[p].unit);
@@ -130,12 +127,7 @@ static int write_csv(const char *path, const gr_simulation_t *sim) {
       fprintf(f, ",%.9g", sim->values[k * sim->n_probes + p]);
     fputc('\n', f);
   }
-  if (ferror(f) | (fclose(f) != 0) || rename(tmp, path) != 0) {
-    fprintf(stderr, "gearrotor simulate: error: %s: cannot write (%s)\n", path, strerror(errno));
-    remove(tmp);
-    return 4;
-  }
-  return 0;
+  return gr_cli_atomic_commit("simulate", f, tmp, path);
 }
 
 static json_t *stats_json(const gr_solve_stats_t *s) {

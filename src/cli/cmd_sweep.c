@@ -24,7 +24,8 @@ const char gr_cli_sweep_help[] =
     "goes on and the exit status is 3.\n"
     "\n"
     "Options:\n"
-    "  --param speed           the swept parameter (the driver speed; other study keys are not sweepable yet)\n"
+    "  --param speed           the swept parameter (the driver speed; other study keys are not sweepable "
+    "yet)\n"
     "  --from, --to, --step    range and step, rpm\n"
     "  --direction D           up (default), down, or both (up then down)\n"
     "  --probe NAME            probe to record (default mesh.dte); see 'gearrotor simulate --help'\n"
@@ -53,7 +54,8 @@ static bool number(const char *opt, const char *val, double *out, bool positive)
   errno = 0;
   double v = strtod(val, &end);
   if (end == val || *end || errno || !isfinite(v) || v < 0 || (positive && v == 0)) {
-    fprintf(stderr, "gearrotor sweep: error: %s: '%s': expected a number %s\n", opt, val, positive ? "> 0" : ">= 0");
+    fprintf(stderr, "gearrotor sweep: error: %s: '%s': expected a number %s\n", opt, val,
+            positive ? "> 0" : ">= 0");
     return false;
   }
   *out = v;
@@ -100,8 +102,8 @@ static int parse(int argc, char **argv, sweep_args_t *a) {
         a->out = val;
       else if (!strcmp(arg, "--solver")) {
         if (!(a->have_solver = gr_solver_parse(val, &a->solver)))
-          return gr_cli_usage_error("sweep", "--solver: '%s': expected rk4, arkode-erk, arkode-imex, cvode-bdf or newmark",
-                                    val);
+          return gr_cli_usage_error(
+              "sweep", "--solver: '%s': expected rk4, arkode-erk, arkode-imex, cvode-bdf or newmark", val);
       } else if (!strcmp(arg, "--direction")) {
         if (!strcmp(val, "up"))
           a->direction = 0;
@@ -124,7 +126,8 @@ static int parse(int argc, char **argv, sweep_args_t *a) {
   if (!a->file)
     return gr_cli_usage_error("sweep", "expected a study file");
   if (!a->param || strcmp(a->param, "speed") != 0)
-    return gr_cli_usage_error("sweep", "--param: '%s': only 'speed' can be swept so far", a->param ? a->param : "");
+    return gr_cli_usage_error("sweep", "--param: '%s': only 'speed' can be swept so far",
+                              a->param ? a->param : "");
   if (!a->have_from || !a->have_to || !a->have_step)
     return gr_cli_usage_error("sweep", "--from, --to and --step are required");
   if (!(a->from > 0) || !(a->to >= a->from) || !(a->step > 0))
@@ -134,8 +137,9 @@ static int parse(int argc, char **argv, sweep_args_t *a) {
 
 static int progress(void *user, size_t done, size_t total, const gr_sweep_point_t *pt) {
   (void)user;
-  fprintf(stderr, "sweep: %zu/%zu  %.1f rpm  %s  rms %.4g  (%.1f s)\n", done, total, pt->speed * GR_RPM_PER_RAD_S,
-          pt->status == GR_OK ? "ok" : "FAILED", pt->rms, pt->wall_seconds);
+  fprintf(stderr, "sweep: %zu/%zu  %.1f rpm  %s  %s%s  rms %.4g  (%.1f s)\n", done, total,
+          pt->speed * GR_RPM_PER_RAD_S, pt->status == GR_OK ? "ok" : "FAILED", gr_state_label_name(pt->label),
+          "", pt->rms, pt->wall_seconds);
   return 0;
 }
 
@@ -158,23 +162,25 @@ static int write_outputs(const char *dir, const gr_sweep_t *sw, size_t n_sweeps,
   FILE *g = f ? fopen(path, "w") : NULL;
   int rc = (f && g) ? 0 : 4;
   if (rc == 0) {
-    fprintf(f, "direction,speed_rpm,status,mean [%s],rms [%s],peak_to_peak [%s],strobe_samples,message\n", sw[0].unit,
-            sw[0].unit, sw[0].unit);
+    fprintf(f,
+            "direction,speed_rpm,status,label,period,mean [%s],rms [%s],peak_to_peak "
+            "[%s],strobe_samples,message\n",
+            sw[0].unit, sw[0].unit, sw[0].unit);
     fprintf(g, "direction,speed_rpm,index,%s [%s]\n", sw[0].probe, sw[0].unit);
     for (size_t s = 0; s < n_sweeps; ++s)
       for (size_t k = 0; k < sw[s].n_points; ++k) {
         const gr_sweep_point_t *p = &sw[s].points[k];
         const char *dirname = direction_name(n_sweeps, s, direction);
         if (p->status == GR_OK)
-          fprintf(f, "%s,%.6f,ok,%.9g,%.9g,%.9g,%zu,\n", dirname, p->speed * GR_RPM_PER_RAD_S, p->mean, p->rms,
-                  p->peak_to_peak, p->n_strobe);
+          fprintf(f, "%s,%.6f,ok,%s,%zu,%.9g,%.9g,%.9g,%zu,\n", dirname, p->speed * GR_RPM_PER_RAD_S,
+                  gr_state_label_name(p->label), p->period, p->mean, p->rms, p->peak_to_peak, p->n_strobe);
         else {
           char msg[512];
           snprintf(msg, sizeof msg, "%s", p->message);
           for (char *c = msg; *c; ++c)
             if (*c == '"' || *c == '\n' || *c == ',')
               *c = ' ';
-          fprintf(f, "%s,%.6f,failed,,,,0,\"%s\"\n", dirname, p->speed * GR_RPM_PER_RAD_S, msg);
+          fprintf(f, "%s,%.6f,failed,,,,,,0,\"%s\"\n", dirname, p->speed * GR_RPM_PER_RAD_S, msg);
         }
         for (size_t i = 0; i < p->n_strobe; ++i)
           fprintf(g, "%s,%.6f,%zu,%.9g\n", dirname, p->speed * GR_RPM_PER_RAD_S, i, p->strobe[i]);
@@ -267,6 +273,9 @@ int gr_cli_sweep(int argc, char **argv) {
           json_object_set_new(o, "mean", json_real(p->mean));
           json_object_set_new(o, "rms", json_real(p->rms));
           json_object_set_new(o, "peak_to_peak", json_real(p->peak_to_peak));
+          json_object_set_new(o, "label", json_string(gr_state_label_name(p->label)));
+          json_object_set_new(o, "period", json_integer((json_int_t)p->period));
+          json_object_set_new(o, "evidence", json_string(p->evidence));
           for (size_t i = 0; i < p->n_strobe; ++i)
             json_array_append_new(st, json_real(p->strobe[i]));
         } else {

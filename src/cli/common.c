@@ -83,3 +83,21 @@ bool gr_cli_parse_count(const char *option, const char *text, long min, long max
   *value = v;
   return true;
 }
+
+FILE *gr_cli_atomic_open(const char *cmd, const char *path, char *tmp, size_t tmp_len) {
+  snprintf(tmp, tmp_len, "%s.tmp", path);
+  FILE *f = fopen(tmp, "w");
+  if (!f)
+    fprintf(stderr, "gearrotor %s: error: %s: cannot write (%s)\n", cmd, path, strerror(errno));
+  return f;
+}
+
+int gr_cli_atomic_commit(const char *cmd, FILE *f, const char *tmp, const char *path) {
+  const bool bad = ferror(f) != 0;
+  if ((fclose(f) != 0) | bad || rename(tmp, path) != 0) {
+    fprintf(stderr, "gearrotor %s: error: %s: cannot write (%s)\n", cmd, path, strerror(errno));
+    remove(tmp);
+    return 4;
+  }
+  return 0;
+}

@@ -49,6 +49,25 @@ double gr_forcing_period_revs(const gr_system_t *sys, const gr_model_t *model) {
   return (double)period;
 }
 
+/* Label from the stroboscopic samples alone for now: the recurrence of the Poincaré points and
+ * their expansion. Lyapunov, 0-1 and spectral indicators join as NaN-free values later. */
+static void classify_point(gr_sweep_point_t *pt) {
+  const gr_classify_indicators_t ind = {
+      .lambda1 = NAN, .k01 = NAN, .harmonic_power_fraction = NAN, .d2 = NAN};
+  const gr_classify_opts_t opt = gr_classify_default_opts();
+  gr_classify_result_t res;
+  gr_error_t err;
+  gr_error_init(&err);
+  if (gr_classify(pt->strobe, pt->n_strobe, 1, &ind, &opt, &res, &err) == GR_OK) {
+    pt->label = res.label;
+    pt->period = res.period;
+    snprintf(pt->evidence, sizeof pt->evidence, "%s", res.summary);
+  } else {
+    pt->label = GR_STATE_UNDETERMINED;
+    snprintf(pt->evidence, sizeof pt->evidence, "%.*s", (int)sizeof pt->evidence - 1, err.text);
+  }
+}
+
 static size_t find_probe(const gr_simulation_t *sim, const char *name) {
   for (size_t p = 0; p < sim->n_probes; ++p)
     if (strcmp(sim->probes[p].name, name) == 0)
@@ -58,20 +77,24 @@ static size_t find_probe(const gr_simulation_t *sim, const char *name) {
 
 /* Rounds revolutions up to a whole number of forcing periods, so that every run ends where the
  * forcing is in the phase it starts from and continuation carries a consistent state. */
-static double whole_periods(double revs, double period) { return ceil(revs / period - 1e-9) * period; }
+static double whole_periods(double revs, double period) {
+  return ceil(revs / period - 1e-9) * period;
+}
 
 gr_status gr_sweep_run(const gr_system_t *sys, const gr_model_t *model, const gr_sweep_request_t *req,
                        gr_sweep_progress_fn progress, void *user, gr_sweep_t *out, gr_error_t *err) {
   memset(out, 0, sizeof *out);
   if (!(req->step > 0) || !(req->to >= req->from) || !(req->from > 0))
     return gr_error_add(err, GR_E_INPUT, "sweep: need 0 < from <= to and step > 0 (got %g, %g, %g rpm)",
-                        req->from * 60 / (2 * GR_PI), req->to * 60 / (2 * GR_PI), req->step * 60 / (2 * GR_PI));
+                        req->from * 60 / (2 * GR_PI), req->to * 60 / (2 * GR_PI),
+                        req->step * 60 / (2 * GR_PI));
   const size_t n = (size_t)floor((req->to - req->from) / req->step + 1e-9) + 1;
   if (n > 100000)
     return gr_error_add(err, GR_E_INPUT, "sweep: %zu points; at most 100000", n);
   const size_t chunk = req->chunk_size ? req->chunk_size : 8;
   const double period = gr_forcing_period_revs(sys, model);
-  const double transient = whole_periods(req->transient_revs, period), revs = whole_periods(req->revs, period);
+  const double transient = whole_periods(req->transient_revs, period),
+               revs = whole_periods(req->revs, period);
   out->points = gr_calloc(n, sizeof *out->points, err);
   if (!out->points)
     return GR_E_NOMEM;
@@ -134,6 +157,7 @@ gr_status gr_sweep_run(const gr_system_t *sys, const gr_model_t *model, const gr
         } else {
           for (size_t s = 0; s < pt->n_strobe; ++s)
             pt->strobe[s] = sim.values[s * stride * sim.n_probes + p];
+          classify_point(pt);
         }
         memcpy(x, sim.x_final, n_dof * sizeof *x);
         memcpy(v, sim.v_final, n_dof * sizeof *v);

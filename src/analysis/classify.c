@@ -1,0 +1,231 @@
+/* Steady-state classification from strobed samples and optional indicators (see classify.h). */
+#include "gearrotor/classify.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define ALL_LABELS (GR_VOTE_PERIODIC | GR_VOTE_QUASI_PERIODIC | GR_VOTE_CHAOTIC)
+
+gr_classify_opts_t gr_classify_default_opts(void) {
+  gr_classify_opts_t o = {.cluster_tol = 0.04,
+                          .max_period = 16,
+                          .lambda_tol = 0.02,
+                          .k_chaos = 0.5,
+                          .k_reg = 0.2,
+                          .hpf_periodic = 0.9,
+                          .hpf_not = 0.5,
+                          .expansion_chaos = 0.2,
+                          .expansion_zero = 0.1};
+  return o;
+}
+
+const char *gr_state_label_name(gr_state_label label) {
+  switch (label) {
+  case GR_STATE_PERIODIC:
+    return "periodic";
+  case GR_STATE_QUASI_PERIODIC:
+    return "quasi-periodic";
+  case GR_STATE_CHAOTIC:
+    return "chaotic";
+  default:
+    return "undetermined";
+  }
+}
+
+/* sup-norm distance of scaled samples a and b */
+static double dist(const double *s, size_t n_obs, const double *scale, size_t a, size_t b) {
+  double d = 0.0;
+  for (size_t j = 0; j < n_obs; j++) {
+    double e = fabs(s[a * n_obs + j] - s[b * n_obs + j]) * scale[j];
+    if (e > d)
+      d = e;
+  }
+  return d;
+}
+
+/* Mean log expansion per sample of nearest neighbours in delay space (m = 3 delays, 3 steps ahead). */
+static double expansion(const double *s, size_t n, size_t n_obs, const double *scale) {
+  const size_t m = 3, ahead = 3;
+  if (n < 50)
+    return NAN;
+  const size_t np = n - (m - 1) - ahead;
+  double acc = 0.0;
+  size_t cnt = 0;
+  for (size_t i = 0; i < np; i++) {
+    double best = INFINITY;
+    size_t bj = 0;
+    for (size_t j = 0; j < np; j++) {
+      if ((i > j ? i - j : j - i) <= m - 1)
+        continue;
+      double d = 0.0;
+      for (size_t l = 0; l < m; l++) {
+        double e = dist(s, n_obs, scale, i + l, j + l);
+        if (e > d)
+          d = e;
+      }
+      if (d > 0.0 && d < best) {
+        best = d;
+        bj = j;
+      }
+    }
+    if (!isfinite(best))
+      continue;
+    double d1 = 0.0;
+    for (size_t l = 0; l < m; l++) {
+      double e = dist(s, n_obs, scale, i + ahead + l, bj + ahead + l);
+      if (e > d1)
+        d1 = e;
+    }
+    if (d1 > 0.0) {
+      acc += log(d1 / best) / (double)ahead;
+      cnt++;
+    }
+  }
+  return cnt ? acc / (double)cnt : NAN;
+}
+
+static void vote_str(char *buf, size_t len, unsigned v) {
+  if (v == 0)
+    snprintf(buf, len, "abstain");
+  else
+    snprintf(buf, len, "%s%s%s", (v & GR_VOTE_PERIODIC) ? "P" : "", (v & GR_VOTE_QUASI_PERIODIC) ? "Q" : "",
+             (v & GR_VOTE_CHAOTIC) ? "C" : "");
+}
+
+gr_status gr_classify(const double *samples, size_t n_samples, size_t n_obs,
+                      const gr_classify_indicators_t *ind, const gr_classify_opts_t *opt_in,
+                      gr_classify_result_t *res, gr_error_t *err) {
+  if (!samples || !res || n_obs == 0 || n_samples < 4)
+    return gr_error_add(err, GR_E_INPUT,
+                        "classify: need samples (n_samples >= 4, got %zu; n_obs >= 1, got %zu)", n_samples,
+                        n_obs);
+  const gr_classify_opts_t opt = opt_in ? *opt_in : gr_classify_default_opts();
+  memset(res, 0, sizeof *res);
+  res->lambda1 = ind ? ind->lambda1 : NAN;
+  res->k01 = ind ? ind->k01 : NAN;
+  res->harmonic_power_fraction = ind ? ind->harmonic_power_fraction : NAN;
+  res->d2 = ind ? ind->d2 : NAN;
+  res->expansion = NAN;
+  for (size_t i = 0; i < n_samples * n_obs; i++)
+    if (!isfinite(samples[i]))
+      return gr_error_add(err, GR_E_INPUT, "classify: sample %zu is not finite", i / n_obs);
+
+  double *scale = gr_calloc(n_obs, sizeof(double), err);
+  if (!scale)
+    return GR_E_NOMEM;
+  int all_const = 1;
+  for (size_t j = 0; j < n_obs; j++) {
+    double lo = INFINITY, hi = -INFINITY;
+    for (size_t i = 0; i < n_samples; i++) {
+      lo = fmin(lo, samples[i * n_obs + j]);
+      hi = fmax(hi, samples[i * n_obs + j]);
+    }
+    double spread = hi - lo, mag = fmax(fabs(hi), fabs(lo));
+    if (spread > 1e-8 * mag && spread > 0.0) {
+      scale[j] = 1.0 / spread;
+      all_const = 0;
+    } else {
+      scale[j] = 0.0; /* constant to 1e-8 (rounding, phase jitter of t): no period information */
+    }
+  }
+
+  /* period test */
+  res->period_residual = INFINITY;
+  if (all_const) {
+    res->period = 1;
+    res->best_period = 1;
+    res->period_residual = 0.0;
+  } else {
+    for (size_t N = 1; N <= opt.max_period && N + 2 <= n_samples / 2; N++) {
+      double ss = 0.0, mx = 0.0;
+      const size_t cnt = n_samples - N;
+      for (size_t i = 0; i < cnt; i++) {
+        double d = dist(samples, n_obs, scale, i, i + N);
+        ss += d * d;
+        mx = fmax(mx, d);
+      }
+      const double r = sqrt(ss / (double)cnt);
+      if (r < res->period_residual) {
+        res->period_residual = r;
+        res->best_period = N;
+      }
+      if (r < opt.cluster_tol && mx < 5.0 * opt.cluster_tol) {
+        res->period = N;
+        res->period_residual = r;
+        res->best_period = N;
+        break;
+      }
+    }
+  }
+  res->vote_period = res->period ? GR_VOTE_PERIODIC : (GR_VOTE_QUASI_PERIODIC | GR_VOTE_CHAOTIC);
+
+  if (!res->period) {
+    res->expansion = expansion(samples, n_samples, n_obs, scale);
+    if (isfinite(res->expansion)) {
+      if (res->expansion > opt.expansion_chaos)
+        res->vote_expansion = GR_VOTE_CHAOTIC;
+      else if (fabs(res->expansion) < opt.expansion_zero)
+        res->vote_expansion = GR_VOTE_PERIODIC | GR_VOTE_QUASI_PERIODIC;
+    }
+  }
+  free(scale);
+
+  if (isfinite(res->lambda1)) {
+    if (res->lambda1 < -opt.lambda_tol)
+      res->vote_lambda = GR_VOTE_PERIODIC;
+    else if (res->lambda1 <= opt.lambda_tol)
+      res->vote_lambda = GR_VOTE_QUASI_PERIODIC;
+    else
+      res->vote_lambda = GR_VOTE_CHAOTIC;
+  }
+  if (isfinite(res->k01)) {
+    if (res->k01 > opt.k_chaos)
+      res->vote_k = GR_VOTE_CHAOTIC;
+    else if (res->k01 < opt.k_reg)
+      res->vote_k = GR_VOTE_PERIODIC | GR_VOTE_QUASI_PERIODIC;
+  }
+  if (isfinite(res->harmonic_power_fraction)) {
+    if (res->harmonic_power_fraction >= opt.hpf_periodic)
+      res->vote_hpf = GR_VOTE_PERIODIC;
+    else if (res->harmonic_power_fraction < opt.hpf_not)
+      res->vote_hpf = GR_VOTE_QUASI_PERIODIC | GR_VOTE_CHAOTIC;
+  }
+  if (isfinite(res->d2)) {
+    if (res->d2 < 0.3)
+      res->vote_d2 = GR_VOTE_PERIODIC;
+    else if (fabs(res->d2 - 1.0) < 0.15)
+      res->vote_d2 = GR_VOTE_QUASI_PERIODIC;
+    else
+      res->vote_d2 = GR_VOTE_CHAOTIC;
+  }
+
+  unsigned ok = ALL_LABELS;
+  const unsigned votes[6] = {res->vote_period, res->vote_expansion, res->vote_lambda,
+                             res->vote_k,      res->vote_hpf,       res->vote_d2};
+  for (int v = 0; v < 6; v++)
+    if (votes[v])
+      ok &= votes[v];
+  if (ok == GR_VOTE_PERIODIC)
+    res->label = GR_STATE_PERIODIC;
+  else if (ok == GR_VOTE_QUASI_PERIODIC)
+    res->label = GR_STATE_QUASI_PERIODIC;
+  else if (ok == GR_VOTE_CHAOTIC)
+    res->label = GR_STATE_CHAOTIC;
+  else
+    res->label = GR_STATE_UNDETERMINED;
+  if (res->label != GR_STATE_PERIODIC)
+    res->period = 0;
+
+  char vs[6][8];
+  for (int v = 0; v < 6; v++)
+    vote_str(vs[v], sizeof vs[v], votes[v]);
+  snprintf(res->summary, sizeof res->summary,
+           "%s (N=%zu) | period r=%.3g@%zu:%s | E=%.3g:%s | lambda1=%.4g:%s | K=%.3g:%s | hpf=%.3g:%s | "
+           "D2=%.3g:%s",
+           gr_state_label_name(res->label), res->period, res->period_residual, res->best_period, vs[0],
+           res->expansion, vs[1], res->lambda1, vs[2], res->k01, vs[3], res->harmonic_power_fraction, vs[4],
+           res->d2, vs[5]);
+  return GR_OK;
+}

@@ -1,0 +1,161 @@
+/* Lyapunov exponents of a map x_{n+1} = G(x_n) by the tangent method: Q <- DG(x) Q each iteration,
+ * Householder QR every `interval` iterations (and at the end), log|R_ii| accumulated. The sum rule
+ * for maps is sum(lambda) = <log|det DG|>, with det DG from an LU factorisation (dgetrf). */
+#include "gearrotor/lyapunov.h"
+
+#include <lapacke.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static gr_status map_qr(size_t n, size_t k, double *a, double *tau, double *work, lapack_int lwork,
+                        double *sumlog, size_t iter, gr_error_t *err) {
+  lapack_int ni = (lapack_int)n, ki = (lapack_int)k;
+  if (LAPACKE_dgeqrf_work(LAPACK_COL_MAJOR, ni, ki, a, ni, tau, work, lwork) != 0)
+    return gr_error_add(err, GR_E_NUMERIC, "lyapunov (map): QR failed at iteration %zu", iter);
+  for (size_t i = 0; i < k; i++) {
+    double r = fabs(a[i + i * n]);
+    if (!(r > 0.0) || !isfinite(r))
+      return gr_error_add(err, GR_E_NUMERIC,
+                          "lyapunov (map): tangent vector %zu collapsed (|R_ii| = %g) at iteration %zu",
+                          i + 1, r, iter);
+    if (sumlog)
+      sumlog[i] += log(r);
+  }
+  if (LAPACKE_dorgqr_work(LAPACK_COL_MAJOR, ni, ki, ki, a, ni, tau, work, lwork) != 0)
+    return gr_error_add(err, GR_E_NUMERIC, "lyapunov (map): forming Q failed at iteration %zu", iter);
+  return GR_OK;
+}
+
+gr_status gr_lyap_map(const gr_map_t *map, const double *x0, const gr_lyap_map_opts_t *opt,
+                      gr_lyap_result_t *res, gr_error_t *err) {
+  if (!map || !map->map || !map->jac || map->n == 0 || !x0 || !opt || !res)
+    return gr_error_add(err, GR_E_INPUT,
+                        "lyapunov (map): missing map, Jacobian, initial state, options or result");
+  const size_t n = map->n, k = opt->k;
+  if (k < 1 || k > n)
+    return gr_error_add(err, GR_E_INPUT, "lyapunov (map): k = %zu exponents asked; allowed 1..n = %zu", k, n);
+  if (opt->n_iter < 1)
+    return gr_error_add(err, GR_E_INPUT, "lyapunov (map): n_iter must be >= 1");
+  const size_t interval = opt->interval ? opt->interval : 1;
+  size_t ncp = opt->n_checkpoints ? opt->n_checkpoints : 8;
+  if (ncp > opt->n_iter)
+    ncp = opt->n_iter;
+
+  memset(res, 0, sizeof *res);
+  gr_status st = GR_OK;
+  double *buf = gr_calloc(2 * n + 2 * n * n + 2 * n * k + 2 * k, sizeof(double), err);
+  lapack_int *ipiv = gr_calloc(n, sizeof(lapack_int), err);
+  double *work = NULL;
+  if (!buf || !ipiv) {
+    free(buf);
+    free(ipiv);
+    return GR_E_NOMEM;
+  }
+  double *x = buf, *xn = x + n, *jac = xn + n, *lu = jac + n * n, *q = lu + n * n, *tmp = q + n * k,
+         *tau = tmp + n * k, *sumlog = tau + k;
+  double wq1 = 0.0, wq2 = 0.0;
+  lapack_int ni = (lapack_int)n, ki = (lapack_int)k;
+  LAPACKE_dgeqrf_work(LAPACK_COL_MAJOR, ni, ki, q, ni, tau, &wq1, -1);
+  LAPACKE_dorgqr_work(LAPACK_COL_MAJOR, ni, ki, ki, q, ni, tau, &wq2, -1);
+  lapack_int lwork = (lapack_int)fmax(fmax(wq1, wq2), (double)n);
+  work = gr_calloc((size_t)lwork, sizeof(double), err);
+  if (!work) {
+    st = GR_E_NOMEM;
+    goto done;
+  }
+  res->n = n;
+  res->k = k;
+  res->exponents = gr_calloc(k, sizeof(double), err);
+  res->history_t = gr_calloc(ncp, sizeof(double), err);
+  res->history = gr_calloc(ncp * k, sizeof(double), err);
+  res->y_final = gr_calloc(n, sizeof(double), err);
+  if (!res->exponents || !res->history_t || !res->history || !res->y_final) {
+    st = GR_E_NOMEM;
+    goto done;
+  }
+  memcpy(x, x0, n * sizeof(double));
+  for (size_t it = 0; it < opt->n_transient; it++) {
+    if ((st = map->map(x, xn, map->ctx)) != GR_OK) {
+      gr_error_add(err, st, "lyapunov (map): map failed in the transient at iteration %zu", it);
+      goto done;
+    }
+    memcpy(x, xn, n * sizeof(double));
+  }
+  /* generic deterministic initial tangents */
+  unsigned long long s = 0x9E3779B97F4A7C15ull;
+  for (size_t i = 0; i < n * k; i++) {
+    s = s * 6364136223846793005ull + 1442695040888963407ull;
+    q[i] = (double)(s >> 11) / 9007199254740992.0 - 0.5;
+  }
+  for (size_t i = 0; i < k; i++)
+    q[i + i * n] += 2.0;
+  if ((st = map_qr(n, k, q, tau, work, lwork, NULL, 0, err)) != GR_OK)
+    goto done;
+  double logdet = 0.0;
+  size_t cp = 0;
+  for (size_t it = 0; it < opt->n_iter; it++) {
+    if ((st = map->jac(x, jac, map->ctx)) != GR_OK) {
+      gr_error_add(err, st, "lyapunov (map): Jacobian failed at iteration %zu", it);
+      goto done;
+    }
+    if ((st = map->map(x, xn, map->ctx)) != GR_OK) {
+      gr_error_add(err, st, "lyapunov (map): map failed at iteration %zu", it);
+      goto done;
+    }
+    /* log|det DG| through LU */
+    memcpy(lu, jac, n * n * sizeof(double));
+    lapack_int info = LAPACKE_dgetrf_work(LAPACK_COL_MAJOR, ni, ni, lu, ni, ipiv);
+    if (info < 0) {
+      st = gr_error_add(err, GR_E_INTERNAL, "lyapunov (map): dgetrf argument error");
+      goto done;
+    }
+    for (size_t i = 0; i < n; i++)
+      logdet += log(fabs(lu[i + i * n]));
+    /* tmp = jac q */
+    for (size_t c = 0; c < k; c++)
+      for (size_t i = 0; i < n; i++) {
+        double a = 0.0;
+        for (size_t j = 0; j < n; j++)
+          a += jac[i + j * n] * q[j + c * n];
+        tmp[i + c * n] = a;
+      }
+    memcpy(q, tmp, n * k * sizeof(double));
+    memcpy(x, xn, n * sizeof(double));
+    for (size_t i = 0; i < n; i++)
+      if (!isfinite(x[i])) {
+        st = gr_error_add(err, GR_E_NUMERIC, "lyapunov (map): state not finite at iteration %zu", it);
+        goto done;
+      }
+    const int last = it + 1 == opt->n_iter;
+    if ((it + 1) % interval == 0 || last) {
+      if ((st = map_qr(n, k, q, tau, work, lwork, sumlog, it, err)) != GR_OK)
+        goto done;
+      res->n_renorm++;
+    }
+    while (cp < ncp && it + 1 == (size_t)(((double)(cp + 1) * (double)opt->n_iter) / (double)ncp + 0.5)) {
+      res->history_t[cp] = (double)(it + 1);
+      for (size_t e = 0; e < k; e++)
+        res->history[cp * k + e] = sumlog[e] / (double)(it + 1);
+      cp++;
+    }
+  }
+  res->n_history = cp;
+  res->sum = 0.0;
+  for (size_t e = 0; e < k; e++) {
+    res->exponents[e] = sumlog[e] / (double)opt->n_iter;
+    res->sum += res->exponents[e];
+  }
+  res->trace_mean = logdet / (double)opt->n_iter;
+  res->sum_rel_mismatch =
+      k == n ? fabs(res->sum - res->trace_mean) / fmax(fabs(res->trace_mean), 1e-300) : NAN;
+  memcpy(res->y_final, x, n * sizeof(double));
+  res->n_steps = opt->n_iter;
+done:
+  if (st != GR_OK)
+    gr_lyap_result_free(res);
+  free(buf);
+  free(ipiv);
+  free(work);
+  return st;
+}

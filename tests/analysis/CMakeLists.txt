@@ -1,0 +1,7 @@
+gr_test(test_spectrum SOURCES test_spectrum.c LIBS gr_analysis)
+gr_test(test_embedding SOURCES test_embedding.c LIBS gr_analysis)
+gr_test(test_dimension SOURCES test_dimension.c LIBS gr_analysis)
+gr_test(test_zero_one SOURCES test_zero_one.c LIBS gr_analysis)
+gr_test(test_rosenstein SOURCES test_rosenstein.c LIBS gr_analysis)
+gr_test(test_classify SOURCES test_classify.c LIBS gr_analysis)
+gr_test(test_lyapunov SOURCES test_lyapunov.c LIBS gr_analysis)

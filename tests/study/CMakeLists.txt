@@ -1,0 +1,1 @@
+gr_test(test_sweep SOURCES test_sweep.c LIBS gr_config gr_study gr_solve gr_analysis gr_model)
