@@ -275,6 +275,45 @@ gr_status gr_lyapunov_rosenstein(const double *x, size_t n, double sample_rate,
                                  const gr_rosenstein_options_t *opt, gr_rosenstein_t *out, gr_error_t *err);
 void gr_rosenstein_free(gr_rosenstein_t *res);
 
+/* ---------------------------------------------------------------------------------------------------
+ * Measured series from CSV
+ * ------------------------------------------------------------------------------------------------- */
+
+/* Lines longer than this (bytes, without the newline) are refused. */
+#define GR_SERIES_CSV_MAX_LINE (1u << 20)
+#define GR_SERIES_NAME_MAX     128
+
+/* One column of a CSV file, with the sampling rate inferred from a time column when there is one. */
+typedef struct {
+  size_t n;                             /* samples (data rows) */
+  double *x;                            /* [n] the selected column, malloc'd (free() or gr_series_free) */
+  bool has_time;                        /* a time column was found */
+  double t0;                            /* its first value [s] (0 without a time column) */
+  double rate;                          /* 1 / its uniform step [1/s] (0 without a time column) */
+  size_t column;                        /* 0-based index of the selected column */
+  char column_name[GR_SERIES_NAME_MAX]; /* the header cell as written (truncated) */
+  char time_name[GR_SERIES_NAME_MAX];   /* "" without a time column */
+} gr_series_t;
+
+/* Reads the column `column` of a comma-separated file with a header row. Fields are trimmed of blanks;
+ * a field wrapped in double quotes loses them (quoted commas are not supported). Blank lines and lines
+ * starting with '#' are skipped; CRLF line ends are accepted.
+ * Column selection: an exact header match, else a match ignoring a trailing " [unit]" ("pinion.x [m]"
+ * matches "pinion.x"); two such matches are ambiguous (error). The time column is the first named
+ * "time" or "t" (with or without a unit); it must be strictly increasing with a uniform step: every
+ * |t_i - (t_0 + i dt)| <= 1e-6 dt + 1e-11 |t_i| (the second term allows for the printed precision),
+ * dt = (t_last - t_0) / (n - 1); else the error names the first offending row. Every row must have
+ * the header's number of fields; only the selected and the time column must hold finite numbers.
+ * Errors name path:line[:column] and what was expected (the available columns for a missing one).
+ * Never reads or writes out of bounds on any input. Free the result with gr_series_free. */
+gr_status gr_series_csv_read(const char *path, const char *column, gr_series_t *out, gr_error_t *err);
+
+/* The same on an in-memory text of len bytes (need not be NUL-terminated); `source` names it in errors. */
+gr_status gr_series_csv_parse(const char *text, size_t len, const char *source, const char *column,
+                              gr_series_t *out, gr_error_t *err);
+
+void gr_series_free(gr_series_t *series);
+
 #ifdef __cplusplus
 }
 #endif

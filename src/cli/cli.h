@@ -27,6 +27,7 @@ int gr_cli_static(int argc, char **argv);
 int gr_cli_run(int argc, char **argv);
 int gr_cli_simulate(int argc, char **argv);
 int gr_cli_sweep(int argc, char **argv);
+int gr_cli_analyze(int argc, char **argv);
 
 extern const char gr_cli_check_help[];
 extern const char gr_cli_modes_help[];
@@ -35,6 +36,7 @@ extern const char gr_cli_static_help[];
 extern const char gr_cli_run_help[];
 extern const char gr_cli_simulate_help[];
 extern const char gr_cli_sweep_help[];
+extern const char gr_cli_analyze_help[];
 
 /* Path of the study shipped as the default job. */
 const char *gr_cli_default_study(void);

@@ -18,6 +18,8 @@ static const gr_cli_command_t commands[] = {
     {"simulate", "nonlinear time response at one speed (probes, RMS, CSV)", gr_cli_simulate_help,
      gr_cli_simulate},
     {"sweep", "speed sweep of the time response: bifurcation-diagram data", gr_cli_sweep_help, gr_cli_sweep},
+    {"analyze", "spectrum, embedding, D2, 0-1 test, lambda1 and state label of a CSV series",
+     gr_cli_analyze_help, gr_cli_analyze},
     {"static", "static deflection under gravity and drive torque; shaft stiffness", gr_cli_static_help,
      gr_cli_static},
 };

@@ -49,6 +49,34 @@ double gr_forcing_period_revs(const gr_system_t *sys, const gr_model_t *model) {
   return (double)period;
 }
 
+/* A transient that has not died leaves the stroboscopic points drifting: their mean or their
+ * spread changes between the first and the second half of the record. Such points would pass
+ * for quasi-periodic (a slowly closing spiral), so they are not classified until they settle. */
+static bool settled(const double *strobe, size_t n) {
+  if (n < 8)
+    return true;
+  const size_t h = n / 2;
+  double m1 = 0, m2 = 0, lo = INFINITY, hi = -INFINITY, lo1 = INFINITY, hi1 = -INFINITY, lo2 = INFINITY,
+         hi2 = -INFINITY;
+  for (size_t i = 0; i < n; ++i) {
+    lo = fmin(lo, strobe[i]);
+    hi = fmax(hi, strobe[i]);
+    if (i < h) {
+      m1 += strobe[i];
+      lo1 = fmin(lo1, strobe[i]);
+      hi1 = fmax(hi1, strobe[i]);
+    } else {
+      m2 += strobe[i];
+      lo2 = fmin(lo2, strobe[i]);
+      hi2 = fmax(hi2, strobe[i]);
+    }
+  }
+  m1 /= (double)h;
+  m2 /= (double)(n - h);
+  const double spread = hi - lo, scale = fmax(spread, 1e-9 * fabs(m1) + 1e-300);
+  return fabs(m2 - m1) <= 0.05 * scale && fabs((hi1 - lo1) - (hi2 - lo2)) <= 0.2 * scale;
+}
+
 /* Label from the stroboscopic samples alone for now: the recurrence of the Poincaré points and
  * their expansion. Lyapunov, 0-1 and spectral indicators join as NaN-free values later. */
 static void classify_point(gr_sweep_point_t *pt) {
@@ -128,43 +156,67 @@ gr_status gr_sweep_run(const gr_system_t *sys, const gr_model_t *model, const gr
     sr.v0 = have_state ? v : NULL;
     gr_simulation_t sim;
     gr_error_t perr;
-    gr_error_init(&perr);
-    gr_status ps = gr_simulate(sys, model, &sr, &sim, &perr);
-    if (ps != GR_OK) {
-      pt->status = ps;
-      /* Keep the head of the report: it names the point, the time and the solver. */
-      snprintf(pt->message, sizeof pt->message, "%.*s", (int)sizeof pt->message - 1, perr.text);
-      pt->mean = pt->rms = pt->peak_to_peak = NAN;
-      have_state = false;
-      if (ps == GR_E_NOMEM || ps == GR_E_INPUT) /* not a property of this point: stop */
-        st = gr_error_add(err, ps, "%s", perr.text);
-    } else {
+    /* Up to two longer runs (continuing the same trajectory) when the first record has not
+     * settled; the label says "undetermined" if it still has not. */
+    for (int attempt = 0; attempt < 3 && st == GR_OK; ++attempt) {
+      gr_error_init(&perr);
+      if (attempt > 0) {
+        sr.transient_revs = 0;
+        sr.x0 = x;
+        sr.v0 = v;
+        free(pt->strobe);
+        pt->strobe = NULL;
+      }
+      gr_status ps = gr_simulate(sys, model, &sr, &sim, &perr);
+      if (ps != GR_OK) {
+        pt->status = ps;
+        /* Keep the head of the report: it names the point, the time and the solver. */
+        snprintf(pt->message, sizeof pt->message, "%.*s", (int)sizeof pt->message - 1, perr.text);
+        pt->mean = pt->rms = pt->peak_to_peak = NAN;
+        pt->n_strobe = 0;
+        have_state = false;
+        if (ps == GR_E_NOMEM || ps == GR_E_INPUT) /* not a property of this point: stop */
+          st = gr_error_add(err, ps, "%s", perr.text);
+        break;
+      }
       const size_t p = find_probe(&sim, req->probe);
       if (p == (size_t)-1) {
         st = gr_error_add(err, GR_E_INPUT, "sweep: no probe named '%s' (e.g. pinion.x, mesh.dte, mesh.force)",
                           req->probe);
-      } else {
-        if (k == 0)
-          snprintf(out->unit, sizeof out->unit, "%s", sim.probes[p].unit);
-        pt->mean = gr_simulation_mean(&sim, p);
-        pt->rms = gr_simulation_rms(&sim, p);
-        pt->peak_to_peak = gr_simulation_peak_to_peak(&sim, p);
-        const size_t stride = (size_t)llround(period * req->samples_per_rev);
-        pt->n_strobe = (sim.n_samples - 1) / stride + 1;
-        pt->strobe = gr_calloc(pt->n_strobe, sizeof *pt->strobe, err);
-        if (!pt->strobe) {
-          st = GR_E_NOMEM;
-        } else {
-          for (size_t s = 0; s < pt->n_strobe; ++s)
-            pt->strobe[s] = sim.values[s * stride * sim.n_probes + p];
-          classify_point(pt);
-        }
-        memcpy(x, sim.x_final, n_dof * sizeof *x);
-        memcpy(v, sim.v_final, n_dof * sizeof *v);
-        have_state = true;
+        gr_simulation_free(&sim);
+        break;
       }
-      pt->wall_seconds = sim.wall_seconds;
+      if (k == 0)
+        snprintf(out->unit, sizeof out->unit, "%s", sim.probes[p].unit);
+      pt->mean = gr_simulation_mean(&sim, p);
+      pt->rms = gr_simulation_rms(&sim, p);
+      pt->peak_to_peak = gr_simulation_peak_to_peak(&sim, p);
+      const size_t stride = (size_t)llround(period * req->samples_per_rev);
+      pt->n_strobe = (sim.n_samples - 1) / stride + 1;
+      pt->strobe = gr_calloc(pt->n_strobe, sizeof *pt->strobe, err);
+      if (!pt->strobe) {
+        st = GR_E_NOMEM;
+        gr_simulation_free(&sim);
+        break;
+      }
+      for (size_t s = 0; s < pt->n_strobe; ++s)
+        pt->strobe[s] = sim.values[s * stride * sim.n_probes + p];
+      memcpy(x, sim.x_final, n_dof * sizeof *x);
+      memcpy(v, sim.v_final, n_dof * sizeof *v);
+      have_state = true;
+      pt->wall_seconds += sim.wall_seconds;
       gr_simulation_free(&sim);
+      const bool done = settled(pt->strobe, pt->n_strobe);
+      if (done || attempt == 2) {
+        classify_point(pt);
+        if (!done) {
+          pt->label = GR_STATE_UNDETERMINED;
+          pt->period = 0;
+          snprintf(pt->evidence, sizeof pt->evidence,
+                   "not settled after two longer runs: the stroboscopic points still drift");
+        }
+        break;
+      }
     }
     if (st == GR_OK && progress && progress(user, k + 1, n, pt))
       st = gr_error_add(err, GR_E_IO, "sweep: stopped after %zu of %zu points", k + 1, n);

@@ -177,11 +177,96 @@ static void test_simulate(void **state) {
   free(r.out);
 }
 
+/* Writes a one-column CSV "x" (mkstemp path into path); kind 0: 50 Hz tone + 5 % second harmonic at
+ * 1 kHz, kind 1: logistic map r = 4. */
+static void write_series(char *path, int kind, size_t n) {
+  int fd = mkstemp(path);
+  assert_true(fd >= 0);
+  FILE *f = fdopen(fd, "w");
+  assert_non_null(f);
+  fputs("x\n", f);
+  double x = 0.3;
+  for (int i = 0; i < 100; ++i)
+    x = 4 * x * (1 - x);
+  for (size_t i = 0; i < n; ++i) {
+    const double t = (double)i / 1000.0;
+    if (kind == 0) {
+      x = sin(2 * 3.14159265358979323846 * 50 * t) + 0.05 * sin(2 * 3.14159265358979323846 * 100 * t + 0.3);
+    } else {
+      x = 4 * x * (1 - x);
+    }
+    fprintf(f, "%.17g\n", x);
+  }
+  assert_int_equal(fclose(f), 0);
+}
+
+static void test_analyze(void **state) {
+  (void)state;
+  char tone[] = "/tmp/gr_cli_tone_XXXXXX", logi[] = "/tmp/gr_cli_logistic_XXXXXX", args[512];
+  write_series(tone, 0, 4000);
+  write_series(logi, 1, 4000);
+  snprintf(args, sizeof args, "analyze '%s' --column x --rate 1000 --period 0.02 --json", tone);
+  run_t r = run(args);
+  assert_int_equal(r.status, 0);
+  json_error_t e;
+  json_t *root = json_loads(r.out, 0, &e);
+  assert_non_null(root);
+  assert_string_equal(json_string_value(json_object_get(root, "label")), "periodic");
+  assert_int_equal(json_integer_value(json_object_get(root, "period")), 1);
+  assert_true(json_number_value(json_object_get(root, "k01")) < 0.2);
+  assert_int_equal(json_integer_value(json_object_get(root, "samples")), 4000);
+  assert_non_null(json_object_get(root, "lambda1"));
+  assert_non_null(json_object_get(root, "d2"));
+  json_t *p0 = json_array_get(json_object_get(root, "peaks"), 0);
+  assert_non_null(p0);
+  assert_true(fabs(json_number_value(json_object_get(p0, "frequency")) - 50) < 1e-6);
+  assert_true(fabs(json_number_value(json_object_get(p0, "amplitude")) - 1) < 1e-3);
+  assert_string_equal(json_string_value(json_object_get(p0, "name")), "f_0");
+  json_t *p1 = json_array_get(json_object_get(root, "peaks"), 1);
+  assert_string_equal(json_string_value(json_object_get(p1, "name")), "2 f_0");
+  assert_true(fabs(json_number_value(json_object_get(p1, "amplitude")) - 0.05) < 1e-3);
+  json_decref(root);
+  free(r.out);
+
+  /* Logistic map, r = 4: lambda1 = ln 2 per step. */
+  snprintf(args, sizeof args, "analyze '%s' --column x --rate 1 --period 1 --json", logi);
+  r = run(args);
+  assert_int_equal(r.status, 0);
+  root = json_loads(r.out, 0, &e);
+  assert_non_null(root);
+  const char *label = json_string_value(json_object_get(root, "label"));
+  const double k01 = json_number_value(json_object_get(root, "k01"));
+  const double lambda1 = json_number_value(json_object_get(root, "lambda1"));
+  printf("logistic: label %s, K %.4f, lambda1 %.4f\n", label, k01, lambda1);
+  assert_string_equal(label, "chaotic");
+  assert_true(k01 > 0.8);
+  assert_true(fabs(lambda1 - log(2.0)) < 0.2);
+  assert_true(json_is_null(json_object_get(root, "period")));
+  json_decref(root);
+  free(r.out);
+
+  /* Bad input: exit 2, nothing on stdout. */
+  const char *bad[] = {"--column nope --rate 1000", "--column x", "--column x --rate 0", "--rate 1000",
+                       "--column x --rate 1000 --period 1e-9"};
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
+    snprintf(args, sizeof args, "analyze '%s' %s", tone, bad[i]);
+    r = run(args);
+    if (r.status != 2)
+      print_error("'%s' exited %d\n", args, r.status);
+    assert_int_equal(r.status, 2);
+    assert_string_equal(r.out, "");
+    free(r.out);
+  }
+  remove(tone);
+  remove(logi);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_help),           cmocka_unit_test(test_usage_errors),
       cmocka_unit_test(test_modes_json),     cmocka_unit_test(test_campbell_json),
       cmocka_unit_test(test_check_examples), cmocka_unit_test(test_simulate),
+      cmocka_unit_test(test_analyze),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

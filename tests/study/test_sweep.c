@@ -93,10 +93,36 @@ static void test_sweep_up_down(void **state) {
   gr_system_free(&sys);
 }
 
+/* A record taken before the transient has died is not labelled: the sweep runs the point longer,
+ * and if the stroboscopic points still drift it says "undetermined", never "quasi-periodic". */
+static void test_unsettled_point(void **state) {
+  (void)state;
+  gr_system_t sys;
+  gr_model_t model;
+  load(&sys, &model, 0);
+  gr_sweep_request_t req = gr_sweep_request_default(&sys, 3000 * RPM, 3000 * RPM, 100 * RPM);
+  req.solver = gr_solver_options_default(GR_SOLVER_RK4);
+  req.solver.step = 5e-6;
+  req.transient_revs = 0;
+  req.revs = 12;
+  req.samples_per_rev = 8;
+  gr_sweep_t sw;
+  gr_error_t err;
+  gr_error_init(&err);
+  assert_int_equal(gr_sweep_run(&sys, &model, &req, NULL, NULL, &sw, &err), GR_OK);
+  assert_int_equal(sw.points[0].status, GR_OK);
+  assert_int_equal(sw.points[0].label, GR_STATE_UNDETERMINED);
+  assert_non_null(strstr(sw.points[0].evidence, "not settled"));
+  gr_sweep_free(&sw);
+  gr_model_free(&model);
+  gr_system_free(&sys);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_forcing_period),
       cmocka_unit_test(test_sweep_up_down),
+      cmocka_unit_test(test_unsettled_point),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
