@@ -2,3 +2,6 @@
 # which stores a result file per run under bench/results/.
 add_executable(bench_modal bench_modal.c)
 target_link_libraries(bench_modal PRIVATE gearrotor)
+add_executable(bench_lyapunov bench_lyapunov.c)
+target_link_libraries(bench_lyapunov PRIVATE gearrotor)
+target_compile_definitions(bench_lyapunov PRIVATE GR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

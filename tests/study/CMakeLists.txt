@@ -1,1 +1,2 @@
 gr_test(test_sweep SOURCES test_sweep.c LIBS gr_config gr_study gr_solve gr_analysis gr_model)
+gr_test(test_gear_lyapunov SOURCES test_gear_lyapunov.c LIBS gr_config gr_study gr_modal gr_solve gr_analysis gr_model)

@@ -1,0 +1,593 @@
+/* Lyapunov exponents of the gear model: the first-order system, its Jacobian, the switching
+ * functions and the rigid-body deflation (include/gearrotor/gear_lyapunov.h). */
+#include "gearrotor/gear_lyapunov.h"
+
+#include "gearrotor/solve.h"
+
+#include <cblas.h>
+#include <lapacke.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+/* Eigenvalues of K phi = w^2 M phi below this fraction of the largest are rigid-body modes. */
+static const double RIGID_TOL = 1e-10;
+
+typedef struct {
+  size_t n; /* n_dof */
+  const gr_model_t *model;
+  const gr_forces_t *forces;
+  double *Minv; /* n x n */
+  double *A0;   /* M^-1 K_struct */
+  double *B0;   /* M^-1 (C_struct + W G) */
+  double *C;    /* C_struct + W G */
+  double *R;    /* Phi Phi^T M (NULL: no deflation) */
+  double sigma;
+  double s;     /* velocity scale: y = [x; v / s] */
+  double *J0;   /* 2n x 2n constant part of the Jacobian */
+  size_t *cols; /* DOF whose columns of Kt, Ct may be nonzero */
+  size_t n_cols;
+  double *Phi, *MPhi; /* rigid modes (n x n_rb, M-orthonormal) and M Phi, when deflating */
+  size_t n_rb;
+  double *MinvC, *sub, *prod; /* Minv[:, cols] (n x nc), a tangent block (nc x nc), their product */
+  double *Kt, *Ct, *tmp;      /* n x n workspace */
+  double *f, *w;              /* n workspace */
+  size_t n_mesh_guards;       /* meshes with a guard pair */
+  size_t *mesh_index;         /* mesh of each guard pair */
+  double *mesh_lb;
+  size_t n_bearing_guards; /* bearings with guards */
+  size_t *bearing_index;
+  int *bearing_axes; /* 1: per-axis law (4 guards), 0: radial (1 guard) */
+  double *bearing_c;
+} gl_ctx_t;
+
+gr_gear_lyap_request_t gr_gear_lyap_request_default(void) {
+  gr_gear_lyap_request_t r = {0};
+  r.method = GR_GEAR_LYAP_TANGENT;
+  r.forces = gr_forces_options_default();
+  r.k = 1;
+  r.h = 5e-6;
+  r.tau_revs = 1;
+  r.transient_revs = 0;
+  r.revs = 20;
+  r.deflate_rigid = true;
+  return r;
+}
+
+void gr_gear_lyap_result_free(gr_gear_lyap_result_t *res) {
+  if (!res)
+    return;
+  gr_lyap_result_free(&res->lyap);
+  free(res->x_final);
+  free(res->exponents);
+  free(res->v_final);
+  memset(res, 0, sizeof *res);
+}
+
+/* With u = v / s: y' = [s u - sigma R x; M^-1 (f - C v - K_struct x) / s - sigma R u]. The scale s
+ * (the lowest flexible natural frequency) keeps the Euclidean norm of a tangent vector of the
+ * slowest mode nearly constant over its period, so finite-time estimates carry no log(omega) / T
+ * bias from the metric; the exponents are those of [x; v] (a constant similarity). */
+static gr_status gl_rhs(double t, const double *y, double *dy, void *vctx) {
+  gl_ctx_t *c = vctx;
+  const size_t n = c->n;
+  const double *x = y, *u = y + n;
+  for (size_t i = 0; i < n; ++i)
+    c->w[i] = c->s * u[i];
+  gr_forces_eval(c->forces, t, x, c->w, c->f);
+  cblas_dgemv(CblasColMajor, CblasNoTrans, (int)n, (int)n, -1.0, c->C, (int)n, c->w, 1, 1.0, c->f, 1);
+  cblas_dgemv(CblasColMajor, CblasNoTrans, (int)n, (int)n, -1.0, c->model->K_struct, (int)n, x, 1, 1.0, c->f,
+              1);
+  cblas_dgemv(CblasColMajor, CblasNoTrans, (int)n, (int)n, 1.0 / c->s, c->Minv, (int)n, c->f, 1, 0.0, dy + n,
+              1);
+  memcpy(dy, c->w, n * sizeof *dy);
+  /* -sigma R y with R = Phi (M Phi)^T, low rank. */
+  for (size_t q = 0; q < c->n_rb; ++q) {
+    const double *phi = c->Phi + q * n, *mphi = c->MPhi + q * n;
+    const double ax = -c->sigma * cblas_ddot((int)n, mphi, 1, x, 1);
+    const double au = -c->sigma * cblas_ddot((int)n, mphi, 1, u, 1);
+    cblas_daxpy((int)n, ax, phi, 1, dy, 1);
+    cblas_daxpy((int)n, au, phi, 1, dy + n, 1);
+  }
+  return GR_OK;
+}
+
+/* J = [[-sigma R, s I], [-M^-1 (K_struct + Kt) / s, -M^-1 (C + Ct) - sigma R]], 2n x 2n column-major
+ * (for s = 1, sigma = 0 the Jacobian of [x; v]). The constant part J0 is copied; Kt and Ct are
+ * nonzero only in the columns of the mesh and bearing DOF (the forces depend on those alone), so
+ * only those columns get a matrix-vector product M^-1 Kt[:, j]. No allocation. */
+static gr_status gl_jac(double t, const double *y, double *J, void *vctx) {
+  gl_ctx_t *c = vctx;
+  const size_t n = c->n, N = 2 * n;
+  const double *x = y, *u = y + n;
+  for (size_t i = 0; i < n; ++i)
+    c->w[i] = c->s * u[i];
+  for (size_t q = 0; q < c->n_cols; ++q) {
+    memset(c->Kt + c->cols[q] * n, 0, n * sizeof *c->Kt);
+    memset(c->Ct + c->cols[q] * n, 0, n * sizeof *c->Ct);
+  }
+  gr_forces_tangent(c->forces, t, x, c->w, c->Kt, c->Ct);
+  memcpy(J, c->J0, N * N * sizeof *J);
+  /* Kt and Ct are nonzero only in rows and columns `cols`: M^-1 Kt[:, cols] = Minv[:, cols] Kt[cols, cols].
+   */
+  const size_t nc = c->n_cols;
+  for (int pass = 0; pass < 2; ++pass) {
+    const double *T = pass == 0 ? c->Kt : c->Ct;
+    for (size_t q = 0; q < nc; ++q)
+      for (size_t r = 0; r < nc; ++r)
+        c->sub[r + q * nc] = T[c->cols[r] + c->cols[q] * n];
+    cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)n, (int)nc, (int)nc, 1.0, c->MinvC, (int)n,
+                c->sub, (int)nc, 0.0, c->prod, (int)n);
+    const double scale = pass == 0 ? 1.0 / c->s : 1.0;
+    for (size_t q = 0; q < nc; ++q) {
+      double *col = J + n + (c->cols[q] + (pass == 0 ? 0 : n)) * N;
+      const double *pc = c->prod + q * n;
+      for (size_t i = 0; i < n; ++i)
+        col[i] -= scale * pc[i];
+    }
+  }
+  return GR_OK;
+}
+
+/* The constant part of the Jacobian and the list of state-dependent columns. */
+static void jac_template(gl_ctx_t *c) {
+  const size_t n = c->n, N = 2 * n;
+  double *J = c->J0;
+  for (size_t j = 0; j < n; ++j)
+    for (size_t i = 0; i < n; ++i) {
+      const double r = c->R ? c->sigma * c->R[i + j * n] : 0.0;
+      J[i + j * N] = -r;
+      J[i + (j + n) * N] = i == j ? c->s : 0.0;
+      J[i + n + j * N] = -c->A0[i + j * n] / c->s;
+      J[i + n + (j + n) * N] = -c->B0[i + j * n] - r;
+    }
+  bool *mark = (bool *)c->tmp; /* n flags fit in the n x n workspace */
+  memset(mark, 0, n * sizeof *mark);
+  for (size_t m = 0; m < c->model->n_meshes; ++m)
+    for (int a = 0; a < 12; ++a)
+      mark[c->model->meshes[m].dof[a]] = true;
+  for (size_t b = 0; b < c->model->n_bearings; ++b) {
+    mark[c->model->bearings[b].dof_x] = true;
+    mark[c->model->bearings[b].dof_y] = true;
+  }
+  c->n_cols = 0;
+  for (size_t j = 0; j < n; ++j)
+    if (mark[j])
+      c->cols[c->n_cols++] = j;
+  for (size_t q = 0; q < c->n_cols; ++q)
+    memcpy(c->MinvC + q * n, c->Minv + c->cols[q] * n, n * sizeof *c->MinvC);
+}
+
+static void gl_guard(double t, const double *y, double *g, void *vctx) {
+  gl_ctx_t *c = vctx;
+  const size_t n = c->n;
+  size_t k = 0;
+  for (size_t i = 0; i < n; ++i)
+    c->w[i] = c->s * y[n + i];
+  for (size_t i = 0; i < c->n_mesh_guards; ++i) {
+    gr_mesh_state_t ms;
+    gr_forces_mesh_state(c->forces, c->mesh_index[i], t, y, c->w, &ms);
+    g[k++] = ms.deflection - c->mesh_lb[i];
+    g[k++] = ms.deflection + c->mesh_lb[i];
+  }
+  for (size_t i = 0; i < c->n_bearing_guards; ++i) {
+    const gr_bearing_link_t *b = &c->model->bearings[c->bearing_index[i]];
+    const double qx = y[b->dof_x], qy = y[b->dof_y], cl = c->bearing_c[i];
+    if (c->bearing_axes[i]) {
+      g[k++] = qx - cl;
+      g[k++] = qx + cl;
+      g[k++] = qy - cl;
+      g[k++] = qy + cl;
+    } else {
+      g[k++] = hypot(qx, qy) - cl;
+    }
+  }
+}
+
+static void ctx_free(gl_ctx_t *c) {
+  free(c->Minv);
+  free(c->A0);
+  free(c->B0);
+  free(c->C);
+  free(c->R);
+  free(c->Phi);
+  free(c->MPhi);
+  free(c->Kt);
+  free(c->Ct);
+  free(c->tmp);
+  free(c->f);
+  free(c->w);
+  free(c->mesh_index);
+  free(c->mesh_lb);
+  free(c->bearing_index);
+  free(c->bearing_axes);
+  free(c->bearing_c);
+  free(c->J0);
+  free(c->cols);
+  free(c->MinvC);
+  free(c->sub);
+  free(c->prod);
+}
+
+static void eval_force(void *ctx, double t, const double *x, const double *v, double *out) {
+  gr_forces_eval((const gr_forces_t *)ctx, t, x, v, out);
+}
+
+static void eval_tangent(void *ctx, double t, const double *x, const double *v, double *Kt, double *Ct) {
+  gr_forces_tangent((const gr_forces_t *)ctx, t, x, v, Kt, Ct);
+}
+
+static int transient_out(void *user, size_t index, double t, const double *x, const double *v) {
+  (void)user;
+  (void)index;
+  (void)t;
+  (void)x;
+  (void)v;
+  return 0;
+}
+
+/* Static equilibrium with every mesh closed on its drive flank: as simulate.c's static start. */
+static gr_status static_start(const gr_model_t *model, const gr_forces_options_t *fo, double *x,
+                              gr_error_t *err) {
+  const size_t n = model->n_dof;
+  double *f = gr_calloc(n, sizeof *f, err);
+  if (!f)
+    return GR_E_NOMEM;
+  for (size_t i = 0; i < n; ++i)
+    f[i] = (fo->gravity ? model->f_gravity[i] : 0) + (fo->torques ? model->f_torque[i] : 0);
+  for (size_t m = 0; m < model->n_meshes; ++m) {
+    const gr_mesh_link_t *l = &model->meshes[m];
+    const double offset = (fo->mesh_nonlinear ? l->backlash : 0) + (fo->transmission_error ? l->te_mean : 0);
+    for (int a = 0; a < 12; ++a)
+      f[l->dof[a]] += l->stiffness * offset * l->v[a];
+  }
+  gr_status st = gr_model_static(model, f, x, err);
+  free(f);
+  return st;
+}
+
+/* Rigid-body modes Phi (n x n_rb, M-orthonormal) of K phi = w^2 M phi; R = Phi Phi^T M when the
+ * rigid subspace is invariant for the tangent dynamics (checked), else R stays NULL. */
+static gr_status rigid_projector(const gr_model_t *model, const double *C, bool deflate, gl_ctx_t *c,
+                                 size_t *n_rb_out, gr_error_t *err) {
+  const size_t n = model->n_dof;
+  double *K = gr_calloc(n * n, sizeof *K, err), *M = gr_calloc(n * n, sizeof *M, err);
+  double *w = gr_calloc(n, sizeof *w, err), *r = gr_calloc(n, sizeof *r, err);
+  gr_status st = GR_OK;
+  *n_rb_out = 0;
+  if (!K || !M || !w || !r) {
+    st = GR_E_NOMEM;
+    goto done;
+  }
+  memcpy(K, model->K, n * n * sizeof *K);
+  memcpy(M, model->M, n * n * sizeof *M);
+  lapack_int info =
+      LAPACKE_dsygvd(LAPACK_COL_MAJOR, 1, 'V', 'U', (lapack_int)n, K, (lapack_int)n, M, (lapack_int)n, w);
+  if (info != 0) {
+    st = gr_error_add(err, GR_E_NUMERIC, "gear lyapunov: rigid-body modes: dsygvd failed (info %d)",
+                      (int)info);
+    goto done;
+  }
+  size_t n_rb = 0;
+  while (n_rb < n && fabs(w[n_rb]) < RIGID_TOL * fabs(w[n - 1]))
+    ++n_rb;
+  *n_rb_out = n_rb;
+  c->s = n_rb < n && w[n_rb] > 0 ? sqrt(w[n_rb]) : 1.0;
+  if (n_rb == 0 || !deflate)
+    goto done;
+  /* Invariance: C phi = alpha M phi (no gyroscopic or bearing-damper coupling) and no mesh
+   * deflection along phi. Phi = first n_rb columns of K (eigenvectors). */
+  double cnorm = 0, mnorm = 0;
+  for (size_t i = 0; i < n * n; ++i) {
+    cnorm = fmax(cnorm, fabs(C[i]));
+    mnorm = fmax(mnorm, fabs(model->M[i]));
+  }
+  for (size_t q = 0; q < n_rb; ++q) {
+    const double *phi = K + q * n;
+    double pn = 0;
+    for (size_t i = 0; i < n; ++i)
+      pn = fmax(pn, fabs(phi[i]));
+    cblas_dgemv(CblasColMajor, CblasNoTrans, (int)n, (int)n, 1.0, C, (int)n, phi, 1, 0.0, r, 1);
+    const double alpha = cblas_ddot((int)n, phi, 1, r, 1); /* phi^T M phi = 1 */
+    cblas_dgemv(CblasColMajor, CblasNoTrans, (int)n, (int)n, -alpha, model->M, (int)n, phi, 1, 1.0, r, 1);
+    double res = 0;
+    for (size_t i = 0; i < n; ++i)
+      res = fmax(res, fabs(r[i]));
+    if (res > 1e-8 * (cnorm + fabs(alpha) * mnorm) * pn)
+      goto done; /* not invariant: no deflation */
+    for (size_t m = 0; m < model->n_meshes; ++m) {
+      double d = 0, s = 0;
+      for (int a = 0; a < 12; ++a) {
+        d += model->meshes[m].v[a] * phi[model->meshes[m].dof[a]];
+        s += fabs(model->meshes[m].v[a]);
+      }
+      if (fabs(d) > 1e-8 * s * pn)
+        goto done;
+    }
+  }
+  /* R = Phi Phi^T M. */
+  c->R = gr_calloc(n * n, sizeof *c->R, err);
+  if (!c->R) {
+    st = GR_E_NOMEM;
+    goto done;
+  }
+  cblas_dgemm(CblasColMajor, CblasNoTrans, CblasTrans, (int)n, (int)n, (int)n_rb, 1.0, K, (int)n, K, (int)n,
+              0.0, M, (int)n);
+  cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)n, (int)n, (int)n, 1.0, M, (int)n, model->M,
+              (int)n, 0.0, c->R, (int)n);
+  c->Phi = gr_calloc(n * n_rb, sizeof *c->Phi, err);
+  c->MPhi = gr_calloc(n * n_rb, sizeof *c->MPhi, err);
+  if (!c->Phi || !c->MPhi) {
+    st = GR_E_NOMEM;
+    goto done;
+  }
+  memcpy(c->Phi, K, n * n_rb * sizeof *c->Phi);
+  cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)n, (int)n_rb, (int)n, 1.0, model->M, (int)n,
+              c->Phi, (int)n, 0.0, c->MPhi, (int)n);
+  c->n_rb = n_rb;
+done:
+  free(K);
+  free(M);
+  free(w);
+  free(r);
+  return st;
+}
+
+static gr_status build_ctx(const gr_model_t *model, const gr_forces_t *forces, double speed,
+                           const gr_gear_lyap_request_t *req, gl_ctx_t *c, gr_error_t *err) {
+  const size_t n = model->n_dof;
+  memset(c, 0, sizeof *c);
+  c->n = n;
+  c->model = model;
+  c->forces = forces;
+  const size_t nn = n * n;
+  c->Minv = gr_calloc(nn, sizeof(double), err);
+  c->A0 = gr_calloc(nn, sizeof(double), err);
+  c->B0 = gr_calloc(nn, sizeof(double), err);
+  c->C = gr_calloc(nn, sizeof(double), err);
+  c->Kt = gr_calloc(nn, sizeof(double), err);
+  c->Ct = gr_calloc(nn, sizeof(double), err);
+  c->tmp = gr_calloc(nn, sizeof(double), err);
+  c->f = gr_calloc(n, sizeof(double), err);
+  c->w = gr_calloc(n, sizeof(double), err);
+  const size_t nm = model->n_meshes ? model->n_meshes : 1, nb = model->n_bearings ? model->n_bearings : 1;
+  c->mesh_index = gr_calloc(nm, sizeof(size_t), err);
+  c->mesh_lb = gr_calloc(nm, sizeof(double), err);
+  c->bearing_index = gr_calloc(nb, sizeof(size_t), err);
+  c->bearing_axes = gr_calloc(nb, sizeof(int), err);
+  c->bearing_c = gr_calloc(nb, sizeof(double), err);
+  c->J0 = gr_calloc(4 * nn, sizeof(double), err);
+  c->cols = gr_calloc(n, sizeof(size_t), err);
+  c->MinvC = gr_calloc(nn, sizeof(double), err);
+  c->sub = gr_calloc(nn, sizeof(double), err);
+  c->prod = gr_calloc(nn, sizeof(double), err);
+  if (!c->Minv || !c->A0 || !c->B0 || !c->C || !c->Kt || !c->Ct || !c->tmp || !c->f || !c->w ||
+      !c->mesh_index || !c->mesh_lb || !c->bearing_index || !c->bearing_axes || !c->bearing_c || !c->J0 ||
+      !c->cols || !c->MinvC || !c->sub || !c->prod)
+    return GR_E_NOMEM;
+  for (size_t i = 0; i < nn; ++i)
+    c->C[i] = model->C_struct[i] + speed * model->G[i];
+  /* M^-1 by Cholesky, once. */
+  memcpy(c->Minv, model->M, nn * sizeof(double));
+  lapack_int info = LAPACKE_dpotrf(LAPACK_COL_MAJOR, 'U', (lapack_int)n, c->Minv, (lapack_int)n);
+  if (info == 0)
+    info = LAPACKE_dpotri(LAPACK_COL_MAJOR, 'U', (lapack_int)n, c->Minv, (lapack_int)n);
+  if (info != 0)
+    return gr_error_add(err, GR_E_NUMERIC,
+                        "gear lyapunov: the mass matrix is not positive definite (info %d)", (int)info);
+  for (size_t j = 0; j < n; ++j)
+    for (size_t i = j + 1; i < n; ++i)
+      c->Minv[i + j * n] = c->Minv[j + i * n];
+  cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)n, (int)n, (int)n, 1.0, c->Minv, (int)n,
+              model->K_struct, (int)n, 0.0, c->A0, (int)n);
+  cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)n, (int)n, (int)n, 1.0, c->Minv, (int)n, c->C,
+              (int)n, 0.0, c->B0, (int)n);
+  /* Guards. */
+  if (req->forces.mesh_nonlinear)
+    for (size_t m = 0; m < model->n_meshes; ++m)
+      if (model->meshes[m].backlash > 0) {
+        c->mesh_index[c->n_mesh_guards] = m;
+        c->mesh_lb[c->n_mesh_guards++] = model->meshes[m].backlash;
+      }
+  if (req->forces.bearings_nonlinear)
+    for (size_t b = 0; b < model->n_bearings; ++b) {
+      const gr_bearing_link_t *l = &model->bearings[b];
+      if (l->law != GR_BEARING_CLEARANCE_AXES && l->law != GR_BEARING_CLEARANCE_RADIAL)
+        continue; /* linear: no switch; ball: C^1 Hertz onset, not guarded */
+      c->bearing_index[c->n_bearing_guards] = b;
+      c->bearing_axes[c->n_bearing_guards] = l->law == GR_BEARING_CLEARANCE_AXES;
+      c->bearing_c[c->n_bearing_guards++] = l->clearance;
+    }
+  return GR_OK;
+}
+
+gr_status gr_gear_lyapunov(const gr_system_t *sys, const gr_model_t *model, double speed,
+                           const gr_gear_lyap_request_t *req, gr_gear_lyap_result_t *res, gr_error_t *err) {
+  (void)sys;
+  memset(res, 0, sizeof *res);
+  res->sum_physical = res->sum_rel_mismatch = NAN;
+  const double rpm = speed * 60 / (2 * GR_PI);
+  const size_t n = model->n_dof, N = 2 * n;
+  const size_t k = req->k ? req->k : 1;
+  const double h = req->h > 0 ? req->h : 5e-6;
+  const double tau_revs = req->tau_revs > 0 ? req->tau_revs : 1.0;
+  if (!(speed > 0) || !isfinite(speed))
+    return gr_error_add(err, GR_E_INPUT, "gear lyapunov: the speed must be positive (got %g rpm)", rpm);
+  if (k > N)
+    return gr_error_add(err, GR_E_INPUT, "gear lyapunov: k = %zu exponents requested; the state has %zu", k,
+                        N);
+  if (!(req->revs > 0) || !(req->transient_revs >= 0) || !isfinite(req->revs) ||
+      !isfinite(req->transient_revs))
+    return gr_error_add(err, GR_E_INPUT,
+                        "gear lyapunov: revs must be > 0 and transient_revs >= 0 (got %g, %g)", req->revs,
+                        req->transient_revs);
+  res->n_state = N;
+
+  gr_status st = GR_OK;
+  gr_forces_t *forces = NULL;
+  gl_ctx_t c;
+  memset(&c, 0, sizeof c);
+  double *y0 = NULL, *Clin = NULL;
+  struct timespec w0, w1;
+  clock_gettime(CLOCK_MONOTONIC, &w0);
+
+  if ((st = gr_forces_create(model, speed, &req->forces, &forces, err)) != GR_OK)
+    goto done;
+  if ((st = build_ctx(model, forces, speed, req, &c, err)) != GR_OK)
+    goto done;
+
+  /* Stability limit of the in-contact linearisation (the stiffest state of the clearance and
+   * dead-zone laws): M, C_struct + W G + mesh damping, K = model K. */
+  Clin = gr_calloc(n * n, sizeof *Clin, err);
+  if (!Clin) {
+    st = GR_E_NOMEM;
+    goto done;
+  }
+  for (size_t i = 0; i < n * n; ++i)
+    Clin[i] = c.C[i] + model->C[i] - model->C_struct[i];
+  {
+    const gr_ode2_t lin = {.n = n, .M = model->M, .C = Clin, .K = model->K};
+    if ((st = gr_stability_limit(&lin, GR_SOLVER_RK4, &res->h_limit, &res->omega_max, err)) != GR_OK)
+      goto done;
+  }
+  if (h > res->h_limit) {
+    st = gr_error_add(
+        err, GR_E_INPUT,
+        "gear lyapunov at %.1f rpm: step %g s exceeds the RK4 stability limit %g s of this model "
+        "(highest mode %g rad/s = %g Hz); use a step below %g s",
+        rpm, h, res->h_limit, res->omega_max, res->omega_max / (2 * GR_PI), res->h_limit);
+    goto done;
+  }
+
+  {
+    if ((st = rigid_projector(model, c.C, req->deflate_rigid, &c, &res->n_rigid, err)) != GR_OK)
+      goto done;
+    res->velocity_scale = c.s;
+    if (c.R) {
+      /* Far below the slow flexible exponents, far inside the RK4 stability region. */
+      c.sigma = fmin(1e4, 0.05 / h);
+      res->deflated = true;
+      res->sigma = c.sigma;
+    }
+  }
+
+  jac_template(&c);
+  y0 = gr_calloc(N, sizeof *y0, err);
+  if (!y0) {
+    st = GR_E_NOMEM;
+    goto done;
+  }
+  if (req->x0 && req->v0) {
+    memcpy(y0, req->x0, n * sizeof *y0);
+    for (size_t i = 0; i < n; ++i)
+      y0[n + i] = req->v0[i] / c.s;
+  } else if ((st = static_start(model, &req->forces, y0, err)) != GR_OK) {
+    gr_error_add(err, st, "gear lyapunov at %.1f rpm: no static equilibrium to start from", rpm);
+    goto done;
+  }
+
+  res->n_guards = 2 * c.n_mesh_guards;
+  for (size_t i = 0; i < c.n_bearing_guards; ++i)
+    res->n_guards += c.bearing_axes[i] ? 4 : 1;
+  if (res->n_guards > 64) {
+    st = gr_error_add(err, GR_E_INPUT, "gear lyapunov: %zu switching functions; at most 64", res->n_guards);
+    goto done;
+  }
+  const double t_rev = 2 * GR_PI / speed;
+  /* The transient (state only) through the solve module's second-order RK4 at the same step: the
+   * same physics as simulate, several times cheaper per step than the first-order form. */
+  double t_start = 0;
+  if (req->transient_revs > 0) {
+    t_start = req->transient_revs * t_rev;
+    for (size_t i = 0; i < n; ++i)
+      y0[n + i] *= c.s;
+    const gr_ode2_t ode2 = {.n = n,
+                            .M = model->M,
+                            .C = c.C,
+                            .K = model->K_struct,
+                            .force = eval_force,
+                            .tangent = eval_tangent,
+                            .ctx = forces};
+    gr_solver_options_t so = gr_solver_options_default(GR_SOLVER_RK4);
+    so.step = h;
+    gr_solve_stats_t stats;
+    if ((st = gr_integrate(&ode2, &so, 0.0, y0, y0 + n, &t_start, 1, transient_out, NULL, &stats, err)) !=
+        GR_OK) {
+      gr_error_add(err, st, "gear lyapunov at %.1f rpm: transient failed", rpm);
+      goto done;
+    }
+    for (size_t i = 0; i < n; ++i)
+      y0[n + i] /= c.s;
+  }
+  const gr_ode_t ode = {.n = N,
+                        .rhs = gl_rhs,
+                        .jac = gl_jac,
+                        .guard = res->n_guards ? gl_guard : NULL,
+                        .n_guards = res->n_guards,
+                        .ctx = &c};
+  const gr_lyap_opts_t opt = {.k = k,
+                              .t0 = t_start,
+                              .h = h,
+                              .tau = tau_revs * t_rev,
+                              .t_transient = 0,
+                              .t_total = req->revs * t_rev,
+                              .n_checkpoints = req->n_checkpoints,
+                              .d0 = req->d0};
+  st = req->method == GR_GEAR_LYAP_TWO_TRAJECTORY
+           ? gr_lyap_flow_two_trajectory(&ode, y0, &opt, &res->lyap, err)
+           : gr_lyap_flow(&ode, y0, &opt, &res->lyap, err);
+  if (st != GR_OK) {
+    gr_error_add(err, st, "gear lyapunov: failed at the operating point %.1f rpm", rpm);
+    goto done;
+  }
+  res->x_final = gr_calloc(n, sizeof *res->x_final, err);
+  res->v_final = gr_calloc(n, sizeof *res->v_final, err);
+  if (!res->x_final || !res->v_final) {
+    st = GR_E_NOMEM;
+    goto done;
+  }
+  for (size_t i = 0; i < n; ++i) {
+    res->x_final[i] = res->lyap.y_final[i];
+    res->v_final[i] = c.s * res->lyap.y_final[n + i];
+  }
+  /* Settled estimate: the log-growth after the first checkpoint at or beyond settle_revs, which
+   * drops the tangent vectors' alignment transient (an O(1) log-growth offset, a C / T bias). */
+  res->exponents = gr_calloc(k, sizeof *res->exponents, err);
+  if (!res->exponents) {
+    st = GR_E_NOMEM;
+    goto done;
+  }
+  memcpy(res->exponents, res->lyap.exponents, k * sizeof *res->exponents);
+  res->settle_time = 0;
+  if (req->settle_revs > 0 && res->lyap.n_history >= 2) {
+    const size_t last = res->lyap.n_history - 1;
+    const double T = res->lyap.history_t[last];
+    for (size_t cp = 0; cp < last; ++cp)
+      if (res->lyap.history_t[cp] >= req->settle_revs * t_rev * (1 - 1e-9)) {
+        const double tc = res->lyap.history_t[cp];
+        for (size_t i = 0; i < k; ++i)
+          res->exponents[i] =
+              (T * res->lyap.history[last * k + i] - tc * res->lyap.history[cp * k + i]) / (T - tc);
+        res->settle_time = tc;
+        break;
+      }
+  }
+  const double shift = res->deflated ? 2.0 * (double)res->n_rigid * res->sigma : 0.0;
+  res->trace_physical = res->lyap.trace_mean + shift;
+  if (k == N) {
+    res->sum_physical = res->lyap.sum + shift;
+    res->sum_rel_mismatch =
+        fabs(res->sum_physical - res->trace_physical) / fmax(fabs(res->trace_physical), 1e-300);
+  }
+done:
+  clock_gettime(CLOCK_MONOTONIC, &w1);
+  res->wall_seconds = (double)(w1.tv_sec - w0.tv_sec) + 1e-9 * (double)(w1.tv_nsec - w0.tv_nsec);
+  gr_forces_free(forces);
+  ctx_free(&c);
+  free(y0);
+  free(Clin);
+  if (st != GR_OK)
+    gr_gear_lyap_result_free(res);
+  return st;
+}
