@@ -68,6 +68,12 @@ typedef struct {
 gr_status gr_probes_default(const gr_system_t *sys, const gr_model_t *model, gr_probe_t **probes, size_t *n,
                             gr_error_t *err);
 
+/* Static equilibrium of the linearised model under the forces switched on in opt, with every mesh
+ * closed on its drive flank (the backlash and the mean transmission error enter as a preload
+ * k0 (l_b + e0) v): the start of every time response. x receives n_dof values. */
+gr_status gr_static_start(const gr_model_t *model, const gr_forces_options_t *opt, double *x,
+                          gr_error_t *err);
+
 gr_status gr_simulate(const gr_system_t *sys, const gr_model_t *model, const gr_simulate_request_t *req,
                       gr_simulation_t *out, gr_error_t *err);
 void gr_simulation_free(gr_simulation_t *sim);

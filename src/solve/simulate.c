@@ -106,21 +106,18 @@ static int record(void *user, size_t index, double t, const double *x, const dou
   return 0;
 }
 
-/* Static equilibrium of the linearised model with every mesh closed on its drive flank: the mesh
- * force k0 (delta - l_b - e0) must carry the load, so the backlash and the mean transmission error
- * enter as a preload k0 (l_b + e0) v. */
-static gr_status static_start(const gr_model_t *model, const gr_simulate_request_t *req, double *x,
-                              gr_error_t *err) {
+gr_status gr_static_start(const gr_model_t *model, const gr_forces_options_t *opt, double *x,
+                          gr_error_t *err) {
   const size_t n = model->n_dof;
-  double *f = calloc(n, sizeof *f);
+  double *f = gr_calloc(n, sizeof *f, err);
   if (!f)
-    return gr_error_add(err, GR_E_NOMEM, "out of memory");
+    return GR_E_NOMEM;
   for (size_t i = 0; i < n; ++i)
-    f[i] = (req->forces.gravity ? model->f_gravity[i] : 0) + (req->forces.torques ? model->f_torque[i] : 0);
+    f[i] = (opt->gravity ? model->f_gravity[i] : 0) + (opt->torques ? model->f_torque[i] : 0);
   for (size_t m = 0; m < model->n_meshes; ++m) {
     const gr_mesh_link_t *l = &model->meshes[m];
     const double offset =
-        (req->forces.mesh_nonlinear ? l->backlash : 0) + (req->forces.transmission_error ? l->te_mean : 0);
+        (opt->mesh_nonlinear ? l->backlash : 0) + (opt->transmission_error ? l->te_mean : 0);
     for (int a = 0; a < 12; ++a)
       f[l->dof[a]] += l->stiffness * offset * l->v[a];
   }
@@ -178,7 +175,7 @@ gr_status gr_simulate(const gr_system_t *sys, const gr_model_t *model, const gr_
   if (req->x0 && req->v0) {
     memcpy(out->x_final, req->x0, n * sizeof *out->x_final);
     memcpy(out->v_final, req->v0, n * sizeof *out->v_final);
-  } else if ((st = static_start(model, req, out->x_final, err)) != GR_OK) {
+  } else if ((st = gr_static_start(model, &req->forces, out->x_final, err)) != GR_OK) {
     gr_error_add(err, st, "simulate at %.1f rpm: no static equilibrium to start from", rpm);
     goto fail;
   }

@@ -1,6 +1,7 @@
 /* Lyapunov exponents of the gear model: the first-order system, its Jacobian, the switching
  * functions and the rigid-body deflation (include/gearrotor/gear_lyapunov.h). */
 #include "gearrotor/gear_lyapunov.h"
+#include "gearrotor/simulate.h"
 
 #include "gearrotor/solve.h"
 
@@ -225,26 +226,6 @@ static int transient_out(void *user, size_t index, double t, const double *x, co
   (void)x;
   (void)v;
   return 0;
-}
-
-/* Static equilibrium with every mesh closed on its drive flank: as simulate.c's static start. */
-static gr_status static_start(const gr_model_t *model, const gr_forces_options_t *fo, double *x,
-                              gr_error_t *err) {
-  const size_t n = model->n_dof;
-  double *f = gr_calloc(n, sizeof *f, err);
-  if (!f)
-    return GR_E_NOMEM;
-  for (size_t i = 0; i < n; ++i)
-    f[i] = (fo->gravity ? model->f_gravity[i] : 0) + (fo->torques ? model->f_torque[i] : 0);
-  for (size_t m = 0; m < model->n_meshes; ++m) {
-    const gr_mesh_link_t *l = &model->meshes[m];
-    const double offset = (fo->mesh_nonlinear ? l->backlash : 0) + (fo->transmission_error ? l->te_mean : 0);
-    for (int a = 0; a < 12; ++a)
-      f[l->dof[a]] += l->stiffness * offset * l->v[a];
-  }
-  gr_status st = gr_model_static(model, f, x, err);
-  free(f);
-  return st;
 }
 
 /* Rigid-body modes Phi (n x n_rb, M-orthonormal) of K phi = w^2 M phi; R = Phi Phi^T M when the
@@ -482,7 +463,7 @@ gr_status gr_gear_lyapunov(const gr_system_t *sys, const gr_model_t *model, doub
     memcpy(y0, req->x0, n * sizeof *y0);
     for (size_t i = 0; i < n; ++i)
       y0[n + i] = req->v0[i] / c.s;
-  } else if ((st = static_start(model, &req->forces, y0, err)) != GR_OK) {
+  } else if ((st = gr_static_start(model, &req->forces, y0, err)) != GR_OK) {
     gr_error_add(err, st, "gear lyapunov at %.1f rpm: no static equilibrium to start from", rpm);
     goto done;
   }
