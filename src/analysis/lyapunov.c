@@ -2,6 +2,7 @@
  * QR at every renormalisation time), two-trajectory (Benettin) lambda1, tangent method for maps.
  * See include/gearrotor/lyapunov.h for the method, the choices and the discontinuity handling. */
 #include "gearrotor/lyapunov.h"
+#include "lyapunov_internal.h"
 
 #include <cblas.h>
 #include <lapacke.h>
@@ -291,66 +292,38 @@ static gr_status result_alloc(gr_lyap_result_t *res, size_t n, size_t k, size_t 
   return GR_OK;
 }
 
-/* QR workspace: Householder scalars and LAPACK work arrays sized once. */
-typedef struct {
-  double *tau, *work;
-  lapack_int lwork;
-} qr_t;
-
-static gr_status qr_init(qr_t *qr, size_t n, size_t k, double *a, gr_error_t *err) {
-  double q1 = 0.0, q2 = 0.0;
-  qr->tau = gr_calloc(k, sizeof(double), err);
-  if (!qr->tau)
-    return GR_E_NOMEM;
-  lapack_int ni = (lapack_int)n, ki = (lapack_int)k;
-  if (LAPACKE_dgeqrf_work(LAPACK_COL_MAJOR, ni, ki, a, ni, qr->tau, &q1, -1) != 0 ||
-      LAPACKE_dorgqr_work(LAPACK_COL_MAJOR, ni, ki, ki, a, ni, qr->tau, &q2, -1) != 0) {
-    free(qr->tau);
-    return gr_error_add(err, GR_E_INTERNAL, "lyapunov: LAPACK workspace query failed");
-  }
-  qr->lwork = (lapack_int)fmax(fmax(q1, q2), (double)(n > 0 ? n : 1));
-  qr->work = gr_calloc((size_t)qr->lwork, sizeof(double), err);
-  if (!qr->work) {
-    free(qr->tau);
-    return GR_E_NOMEM;
-  }
-  return GR_OK;
-}
-
-static void qr_free(qr_t *qr) {
-  free(qr->tau);
-  free(qr->work);
-}
-
-/* Orthonormalises a (n x k) in place; adds log|R_ii| to sumlog (if not NULL). */
-static gr_status qr_step(qr_t *qr, size_t n, size_t k, double *a, double *sumlog, gr_error_t *err, double t) {
-  lapack_int ni = (lapack_int)n, ki = (lapack_int)k;
-  if (LAPACKE_dgeqrf_work(LAPACK_COL_MAJOR, ni, ki, a, ni, qr->tau, qr->work, qr->lwork) != 0)
+/* QR of the tangent block; the error is worded with the flow's time. */
+static gr_status qr_step(gr__lyap_qr_t *qr, size_t n, size_t k, double *a, double *sumlog, gr_error_t *err,
+                         double t) {
+  double r = 0.0;
+  const int rc = gr__lyap_qr_step(qr, n, k, a, sumlog, &r);
+  if (rc == GR__QR_FACTOR)
     return gr_error_add(err, GR_E_NUMERIC, "lyapunov: QR failed at t = %.17g", t);
-  for (size_t i = 0; i < k; i++) {
-    double r = fabs(a[i + i * n]);
-    if (!(r > 0.0) || !isfinite(r))
-      return gr_error_add(err, GR_E_NUMERIC,
-                          "lyapunov: tangent vector %zu collapsed or diverged (|R_ii| = %g) at t = %.17g",
-                          i + 1, r, t);
-    if (sumlog)
-      sumlog[i] += log(r);
-  }
-  if (LAPACKE_dorgqr_work(LAPACK_COL_MAJOR, ni, ki, ki, a, ni, qr->tau, qr->work, qr->lwork) != 0)
+  if (rc == GR__QR_FORM)
     return gr_error_add(err, GR_E_NUMERIC, "lyapunov: forming Q failed at t = %.17g", t);
+  if (rc > 0)
+    return gr_error_add(err, GR_E_NUMERIC,
+                        "lyapunov: tangent vector %d collapsed or diverged (|R_ii| = %g) at t = %.17g", rc, r,
+                        t);
   return GR_OK;
 }
 
-/* Deterministic generic initial tangent block: QR of a fixed pseudo-random matrix. */
-static gr_status initial_tangents(qr_t *qr, size_t n, size_t k, double *q, gr_error_t *err) {
-  unsigned long long s = 0x9E3779B97F4A7C15ull;
-  for (size_t i = 0; i < n * k; i++) {
-    s = s * 6364136223846793005ull + 1442695040888963407ull;
-    q[i] = (double)(s >> 11) / 9007199254740992.0 - 0.5;
-  }
-  for (size_t i = 0; i < k && i < n; i++)
-    q[i + i * n] += 2.0; /* well conditioned */
+static gr_status initial_tangents(gr__lyap_qr_t *qr, size_t n, size_t k, double *q, gr_error_t *err) {
+  gr__lyap_initial_block(q, n, k);
   return qr_step(qr, n, k, q, NULL, err, 0.0);
+}
+
+/* Renormalisation schedule shared by both flow estimators: n_int intervals of tau, each of m equal
+ * steps h_eff <= h, so every renormalisation time is landed on exactly; ncp checkpoints. */
+static void schedule(const gr_lyap_opts_t *opt, size_t *n_int, size_t *ncp, size_t *m, double *h_eff) {
+  *n_int = (size_t)fmax(1.0, floor(opt->t_total / opt->tau + 0.5));
+  *ncp = opt->n_checkpoints ? opt->n_checkpoints : DEFAULT_CHECKPT;
+  if (*ncp > *n_int)
+    *ncp = *n_int;
+  *m = (size_t)ceil(opt->tau / opt->h * (1.0 - 1e-12));
+  if (*m < 1)
+    *m = 1;
+  *h_eff = opt->tau / (double)*m;
 }
 
 static gr_status check_flow_args(const gr_ode_t *ode, const double *y0, const gr_lyap_opts_t *opt,
@@ -425,17 +398,12 @@ gr_status gr_lyap_flow(const gr_ode_t *ode, const double *y0, const gr_lyap_opts
   if (st != GR_OK)
     return st;
   const size_t n = ode->n, k = opt->k;
-  const size_t n_int = (size_t)fmax(1.0, floor(opt->t_total / opt->tau + 0.5));
-  size_t ncp = opt->n_checkpoints ? opt->n_checkpoints : DEFAULT_CHECKPT;
-  if (ncp > n_int)
-    ncp = n_int;
-  size_t m = (size_t)ceil(opt->tau / opt->h * (1.0 - 1e-12));
-  if (m < 1)
-    m = 1;
-  const double h_eff = opt->tau / (double)m;
+  size_t n_int, ncp, m;
+  double h_eff;
+  schedule(opt, &n_int, &ncp, &m, &h_eff);
 
   integ_t w;
-  qr_t qr = {0};
+  gr__lyap_qr_t qr = {0};
   double *y = NULL, *q = NULL, *sumlog = NULL;
   if ((st = integ_init(&w, ode, k, err)) != GR_OK)
     return st;
@@ -450,7 +418,7 @@ gr_status gr_lyap_flow(const gr_ode_t *ode, const double *y0, const gr_lyap_opts
     st = GR_E_NOMEM;
     goto done;
   }
-  if ((st = qr_init(&qr, n, k, q, err)) != GR_OK)
+  if ((st = gr__lyap_qr_init(&qr, n, k, q, err)) != GR_OK)
     goto done;
   memcpy(y, y0, n * sizeof(double));
   if ((st = transient(&w, opt, y)) != GR_OK)
@@ -502,7 +470,7 @@ gr_status gr_lyap_flow(const gr_ode_t *ode, const double *y0, const gr_lyap_opts
 done:
   if (st != GR_OK)
     gr_lyap_result_free(res);
-  qr_free(&qr);
+  gr__lyap_qr_free(&qr);
   free(y);
   free(q);
   free(sumlog);
@@ -517,14 +485,9 @@ gr_status gr_lyap_flow_two_trajectory(const gr_ode_t *ode, const double *y0, con
     return st;
   const size_t n = ode->n;
   const double d0 = opt->d0 > 0.0 ? opt->d0 : 1e-8;
-  const size_t n_int = (size_t)fmax(1.0, floor(opt->t_total / opt->tau + 0.5));
-  size_t ncp = opt->n_checkpoints ? opt->n_checkpoints : DEFAULT_CHECKPT;
-  if (ncp > n_int)
-    ncp = n_int;
-  size_t m = (size_t)ceil(opt->tau / opt->h * (1.0 - 1e-12));
-  if (m < 1)
-    m = 1;
-  const double h_eff = opt->tau / (double)m;
+  size_t n_int, ncp, m;
+  double h_eff;
+  schedule(opt, &n_int, &ncp, &m, &h_eff);
   integ_t w;
   double *y1 = NULL, *y2 = NULL;
   if ((st = integ_init(&w, ode, 0, err)) != GR_OK)

@@ -2,28 +2,26 @@
  * Householder QR every `interval` iterations (and at the end), log|R_ii| accumulated. The sum rule
  * for maps is sum(lambda) = <log|det DG|>, with det DG from an LU factorisation (dgetrf). */
 #include "gearrotor/lyapunov.h"
+#include "lyapunov_internal.h"
 
 #include <lapacke.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-static gr_status map_qr(size_t n, size_t k, double *a, double *tau, double *work, lapack_int lwork,
-                        double *sumlog, size_t iter, gr_error_t *err) {
-  lapack_int ni = (lapack_int)n, ki = (lapack_int)k;
-  if (LAPACKE_dgeqrf_work(LAPACK_COL_MAJOR, ni, ki, a, ni, tau, work, lwork) != 0)
+/* QR of the tangent block; the error is worded with the map's iteration. */
+static gr_status map_qr(gr__lyap_qr_t *qr, size_t n, size_t k, double *a, double *sumlog, size_t iter,
+                        gr_error_t *err) {
+  double r = 0.0;
+  const int rc = gr__lyap_qr_step(qr, n, k, a, sumlog, &r);
+  if (rc == GR__QR_FACTOR)
     return gr_error_add(err, GR_E_NUMERIC, "lyapunov (map): QR failed at iteration %zu", iter);
-  for (size_t i = 0; i < k; i++) {
-    double r = fabs(a[i + i * n]);
-    if (!(r > 0.0) || !isfinite(r))
-      return gr_error_add(err, GR_E_NUMERIC,
-                          "lyapunov (map): tangent vector %zu collapsed (|R_ii| = %g) at iteration %zu",
-                          i + 1, r, iter);
-    if (sumlog)
-      sumlog[i] += log(r);
-  }
-  if (LAPACKE_dorgqr_work(LAPACK_COL_MAJOR, ni, ki, ki, a, ni, tau, work, lwork) != 0)
+  if (rc == GR__QR_FORM)
     return gr_error_add(err, GR_E_NUMERIC, "lyapunov (map): forming Q failed at iteration %zu", iter);
+  if (rc > 0)
+    return gr_error_add(err, GR_E_NUMERIC,
+                        "lyapunov (map): tangent vector %d collapsed (|R_ii| = %g) at iteration %zu", rc, r,
+                        iter);
   return GR_OK;
 }
 
@@ -44,26 +42,19 @@ gr_status gr_lyap_map(const gr_map_t *map, const double *x0, const gr_lyap_map_o
 
   memset(res, 0, sizeof *res);
   gr_status st = GR_OK;
-  double *buf = gr_calloc(2 * n + 2 * n * n + 2 * n * k + 2 * k, sizeof(double), err);
+  double *buf = gr_calloc(2 * n + 2 * n * n + 2 * n * k + k, sizeof(double), err);
   lapack_int *ipiv = gr_calloc(n, sizeof(lapack_int), err);
-  double *work = NULL;
+  gr__lyap_qr_t qr = {0};
   if (!buf || !ipiv) {
     free(buf);
     free(ipiv);
     return GR_E_NOMEM;
   }
   double *x = buf, *xn = x + n, *jac = xn + n, *lu = jac + n * n, *q = lu + n * n, *tmp = q + n * k,
-         *tau = tmp + n * k, *sumlog = tau + k;
-  double wq1 = 0.0, wq2 = 0.0;
-  lapack_int ni = (lapack_int)n, ki = (lapack_int)k;
-  LAPACKE_dgeqrf_work(LAPACK_COL_MAJOR, ni, ki, q, ni, tau, &wq1, -1);
-  LAPACKE_dorgqr_work(LAPACK_COL_MAJOR, ni, ki, ki, q, ni, tau, &wq2, -1);
-  lapack_int lwork = (lapack_int)fmax(fmax(wq1, wq2), (double)n);
-  work = gr_calloc((size_t)lwork, sizeof(double), err);
-  if (!work) {
-    st = GR_E_NOMEM;
+         *sumlog = tmp + n * k;
+  const lapack_int ni = (lapack_int)n;
+  if ((st = gr__lyap_qr_init(&qr, n, k, q, err)) != GR_OK)
     goto done;
-  }
   res->n = n;
   res->k = k;
   res->exponents = gr_calloc(k, sizeof(double), err);
@@ -82,15 +73,8 @@ gr_status gr_lyap_map(const gr_map_t *map, const double *x0, const gr_lyap_map_o
     }
     memcpy(x, xn, n * sizeof(double));
   }
-  /* generic deterministic initial tangents */
-  unsigned long long s = 0x9E3779B97F4A7C15ull;
-  for (size_t i = 0; i < n * k; i++) {
-    s = s * 6364136223846793005ull + 1442695040888963407ull;
-    q[i] = (double)(s >> 11) / 9007199254740992.0 - 0.5;
-  }
-  for (size_t i = 0; i < k; i++)
-    q[i + i * n] += 2.0;
-  if ((st = map_qr(n, k, q, tau, work, lwork, NULL, 0, err)) != GR_OK)
+  gr__lyap_initial_block(q, n, k);
+  if ((st = map_qr(&qr, n, k, q, NULL, 0, err)) != GR_OK)
     goto done;
   double logdet = 0.0;
   size_t cp = 0;
@@ -129,7 +113,7 @@ gr_status gr_lyap_map(const gr_map_t *map, const double *x0, const gr_lyap_map_o
       }
     const int last = it + 1 == opt->n_iter;
     if ((it + 1) % interval == 0 || last) {
-      if ((st = map_qr(n, k, q, tau, work, lwork, sumlog, it, err)) != GR_OK)
+      if ((st = map_qr(&qr, n, k, q, sumlog, it, err)) != GR_OK)
         goto done;
       res->n_renorm++;
     }
@@ -156,6 +140,6 @@ done:
     gr_lyap_result_free(res);
   free(buf);
   free(ipiv);
-  free(work);
+  gr__lyap_qr_free(&qr);
   return st;
 }
