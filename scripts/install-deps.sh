@@ -16,6 +16,7 @@ packages=(
   libcairo2-dev libpango1.0-dev libpng-dev   # 2D figures and frame overlays
   libosmesa6-dev libassimp-dev               # off-screen 3D rendering, meshes
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev   # MP4 video
+  libopenmpi-dev openmpi-bin   # sweeps across machines (mpirun -np N gearrotor run ...)
   libcmocka-dev        # unit tests
   clang-format         # one code style, checked by the test command
   chromium             # the report's browser test (headless: figures load, videos play)
