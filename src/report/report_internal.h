@@ -11,4 +11,8 @@
  * one decimal. Anything but a number gives an em dash. */
 void gr__report_format_number(const json_t *number, int plus, int percent, char *buf, size_t n);
 
+/* The report's key findings, sentences written from a summary.json object (its sweeps, comparisons,
+ * critical speeds and criteria); a new array. */
+json_t *gr__report_findings(const json_t *summary);
+
 #endif

@@ -15,6 +15,7 @@
 #include "gearrotor/simulate.h"
 #include "gearrotor/sweep.h"
 #include "gearrotor/video.h"
+#include "report_internal.h"
 
 #include <errno.h>
 #include <ftw.h>
@@ -592,6 +593,17 @@ static gr_status write_points_csv(const char *path, const gr_sweep_t *sw, bool s
   return GR_OK;
 }
 
+/* The unit a non-speed sweep's values are written in, as the study file gives them ("deg" of
+ * "10 deg"); the band tables and findings print values in it. */
+static const char *study_unit(const gr_sweep_spec_t *spec) {
+  const char *text = spec->n_values ? spec->values_text[0] : spec->from_text;
+  char *end;
+  strtod(text, &end);
+  while (*end == ' ')
+    ++end;
+  return end;
+}
+
 static gr_status sweeps_section(run_t *r, gr_error_t *err) {
   const gr_analyses_t *a = &r->sys.analyses;
   json_t *arr = json_array();
@@ -628,7 +640,7 @@ static gr_status sweeps_section(run_t *r, gr_error_t *err) {
     json_t *o = json_object(), *figs = json_object();
     json_object_set_new(o, "name", json_string(spec->name));
     json_object_set_new(o, "param", json_string(speed ? "speed" : spec->param));
-    json_object_set_new(o, "unit", json_string(speed ? "rpm" : ""));
+    json_object_set_new(o, "unit", json_string(speed ? "rpm" : study_unit(spec)));
     json_object_set_new(o, "probe", json_string(r->sweeps[i].probe));
     json_object_set_new(
         o, "section",
@@ -896,57 +908,6 @@ static gr_status criteria_section(run_t *r, gr_run_result_t *res, gr_error_t *er
 
 /* ---- summary ---- */
 
-static void findings(run_t *r, const gr_run_result_t *res) {
-  json_t *f = json_array();
-  char line[512];
-  for (size_t i = 0; i < r->sys.analyses.n_sweeps; ++i) {
-    json_t *sw = json_array_get(json_object_get(r->summary, "sweeps"), i);
-    const double w = json_number_value(json_object_get(sw, "chaotic_width"));
-    const gr_sweep_spec_t *spec = &r->sys.analyses.sweeps[i];
-    if (w > 0)
-      snprintf(line, sizeof line, "Sweep %s: chaotic bands over %.0f %s in total.", spec->name, w,
-               strcmp(spec->param, "speed") ? "" : "rpm");
-    else if (spec->n_values)
-      snprintf(line, sizeof line, "Sweep %s: no chaotic point among its %zu values (%s to %s).", spec->name,
-               spec->n_values, spec->values_text[0], spec->values_text[spec->n_values - 1]);
-    else
-      snprintf(line, sizeof line, "Sweep %s: no chaotic band between %s and %s.", spec->name, spec->from_text,
-               spec->to_text);
-    json_array_append_new(f, json_string(line));
-  }
-  /* Critical speeds closer to the operating range than API 684 allows, the design reviewer's first
-   * question. */
-  json_t *crit =
-      json_object_get(json_object_get(json_object_get(r->summary, "modal"), "campbell"), "critical");
-  size_t ci;
-  json_t *c;
-  json_array_foreach(crit, ci, c) {
-    if (json_is_true(json_object_get(c, "passed")))
-      continue;
-    const double margin = json_number_value(json_object_get(c, "margin_percent"));
-    if (margin < 0)
-      snprintf(line, sizeof line, "Critical speed %.0f rpm (%.1f Hz, %s) lies inside the operating range.",
-               json_number_value(json_object_get(c, "speed_rpm")),
-               json_number_value(json_object_get(c, "f_hz")),
-               json_string_value(json_object_get(c, "excitation")));
-    else
-      snprintf(line, sizeof line,
-               "Critical speed %.0f rpm (%.1f Hz, %s) is %.1f %% from the operating range; API 684 asks for "
-               "%.1f %%.",
-               json_number_value(json_object_get(c, "speed_rpm")),
-               json_number_value(json_object_get(c, "f_hz")),
-               json_string_value(json_object_get(c, "excitation")), margin,
-               json_number_value(json_object_get(c, "required_percent")));
-    json_array_append_new(f, json_string(line));
-  }
-  if (res->n_criteria) {
-    snprintf(line, sizeof line, "%zu of %zu criteria passed.", res->n_criteria - res->n_failed,
-             res->n_criteria);
-    json_array_append_new(f, json_string(line));
-  }
-  json_object_set_new(r->summary, "findings", f);
-}
-
 /* The study file's SHA-256 (nettle), so a report names exactly the input it came from. */
 static const char *sha256_of(const char *path, char hex[65]) {
   hex[0] = '\0';
@@ -1030,7 +991,7 @@ static gr_status run_all(run_t *r, gr_run_result_t *res, gr_error_t *err) {
   json_object_set_new(verdict, "failed", json_integer((json_int_t)res->n_failed));
   json_object_set_new(verdict, "criteria", json_integer((json_int_t)res->n_criteria));
   json_object_set_new(r->summary, "verdict", verdict);
-  findings(r, res);
+  json_object_set_new(r->summary, "findings", gr__report_findings(r->summary));
   provenance(r);
   char path[PATH_BUF];
   snprintf(path, sizeof path, "%s/summary.json", r->dir);

@@ -12,3 +12,7 @@ add_test(NAME report_browser_check
                  ${CMAKE_CURRENT_BINARY_DIR}/browser-check)
 set_tests_properties(report_browser_check PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
 gr_test(test_junit SOURCES test_junit.c LIBS gr_report)
+
+# Key findings written from a summary.json object.
+gr_test(test_findings SOURCES test_findings.c LIBS gr_report)
+target_include_directories(test_findings PRIVATE ${PROJECT_SOURCE_DIR}/src/report)

@@ -1,0 +1,280 @@
+/* Key findings: the sentences at the top of a report, written from summary.json alone, so that what the
+ * reader is told is exactly what the tables below it say. A reviewer scans them for: where the motion
+ * stops being periodic, how large it gets, what a design change does, which critical speeds sit too
+ * near the operating range, and which criteria failed. */
+#include "report_internal.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdbool.h>
+#include <stdio.h>
+#include <string.h>
+
+/* At most this many ranges are listed per state; the rest are counted. */
+#define MAX_RANGES_LISTED 4
+
+typedef struct {
+  char text[1024];
+  size_t len;
+} line_t;
+
+static void put(line_t *l, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void put(line_t *l, const char *fmt, ...) {
+  if (l->len >= sizeof l->text - 1)
+    return;
+  va_list ap;
+  va_start(ap, fmt);
+  const int n = vsnprintf(l->text + l->len, sizeof l->text - l->len, fmt, ap);
+  va_end(ap);
+  if (n > 0)
+    l->len = l->len + (size_t)n < sizeof l->text ? l->len + (size_t)n : sizeof l->text - 1;
+}
+
+static double num(const json_t *o, const char *key) {
+  const json_t *v = json_object_get(o, key);
+  return json_is_number(v) ? json_number_value(v) : NAN;
+}
+
+static const char *str(const json_t *o, const char *key) {
+  const char *s = json_string_value(json_object_get(o, key));
+  return s ? s : "";
+}
+
+/* A parameter value as the tables print it: speeds in whole rpm, other values to 4 digits. */
+static void put_value(line_t *l, double v, const char *unit) {
+  if (!strcmp(unit, "rpm"))
+    put(l, "%.0f", v);
+  else
+    put(l, "%.4g", v);
+}
+
+static void put_range(line_t *l, double from, double to, const char *unit) {
+  put_value(l, from, unit);
+  if (to != from) {
+    put(l, "–");
+    put_value(l, to, unit);
+  }
+}
+
+/* "chaotic at 7900–8000 and 8200 rpm" for every band of one state. */
+static size_t put_state_ranges(line_t *l, const json_t *bands, const char *state, const char *unit) {
+  size_t k, n = 0, listed = 0;
+  const json_t *b;
+  json_array_foreach(bands, k, b) {
+    n += !strcmp(str(b, "state"), state);
+  }
+  if (!n)
+    return 0;
+  put(l, "%s at ", state);
+  json_array_foreach(bands, k, b) {
+    if (strcmp(str(b, "state"), state) || listed == MAX_RANGES_LISTED)
+      continue;
+    if (listed)
+      put(l, listed + 1 == n ? " and " : ", ");
+    put_range(l, num(b, "from"), num(b, "to"), unit);
+    ++listed;
+  }
+  if (n > listed)
+    put(l, " and %zu more bands", n - listed);
+  if (unit[0])
+    put(l, " %s", unit);
+  return n;
+}
+
+/* The state that covers most of the sweep, by band width (ties to the first). */
+static const char *dominant_state(const json_t *bands) {
+  const char *best = "";
+  double best_w = -1;
+  size_t i, j;
+  const json_t *a, *b;
+  json_array_foreach(bands, i, a) {
+    double w = 0;
+    json_array_foreach(bands, j, b) {
+      if (!strcmp(str(a, "state"), str(b, "state")))
+        w += num(b, "to") - num(b, "from") + 1e-9;
+    }
+    if (w > best_w) {
+      best_w = w;
+      best = str(a, "state");
+    }
+  }
+  return best;
+}
+
+static void sweep_findings(const json_t *sw, json_t *out) {
+  const json_t *bands = json_object_get(sw, "bands");
+  const char *unit = str(sw, "unit"), *name = str(sw, "name"), *probe = str(sw, "probe");
+  const size_t n = json_array_size(bands);
+  if (!n)
+    return;
+  line_t l = {.len = 0};
+  put(&l, "Sweep %s: ", name);
+  const char *main_state = dominant_state(bands);
+  if (n == 1) {
+    put(&l, "%s throughout ", main_state);
+    put_range(&l, num(json_array_get(bands, 0), "from"), num(json_array_get(bands, n - 1), "to"), unit);
+    if (unit[0])
+      put(&l, " %s", unit);
+  } else {
+    put(&l, "mostly %s; ", main_state);
+    /* The departures from the main state, worst first: that is the order a reviewer reads them in. */
+    static const char *order[] = {"failed", "chaotic", "quasi-periodic", "undetermined"};
+    size_t written = 0;
+    for (size_t s = 0; s < sizeof order / sizeof order[0]; ++s) {
+      if (!strcmp(order[s], main_state))
+        continue;
+      line_t part = {.len = 0};
+      if (put_state_ranges(&part, bands, order[s], unit)) {
+        put(&l, "%s%s", written++ ? "; " : "", part.text);
+      }
+    }
+    /* Period-N states other than the main one, in the order they appear. */
+    size_t k;
+    const json_t *b;
+    json_array_foreach(bands, k, b) {
+      const char *st = str(b, "state");
+      if (strncmp(st, "period-", 7) || !strcmp(st, main_state))
+        continue;
+      bool seen = false;
+      for (size_t j = 0; j < k; ++j)
+        seen |= !strcmp(str(json_array_get(bands, j), "state"), st);
+      if (seen)
+        continue;
+      line_t part = {.len = 0};
+      put_state_ranges(&part, bands, st, unit);
+      put(&l, "%s%s", written++ ? "; " : "", part.text);
+    }
+  }
+  put(&l, ".");
+  /* The largest response and where it occurs: the number a design limit is set against. */
+  double worst = -INFINITY;
+  const json_t *at = NULL;
+  size_t k;
+  const json_t *b;
+  json_array_foreach(bands, k, b) {
+    const double v = num(b, "rms_max_um");
+    if (isfinite(v) && v > worst) {
+      worst = v;
+      at = b;
+    }
+  }
+  if (at) {
+    put(&l, " Largest %s RMS %.3g µm, in the ", probe, worst);
+    put_range(&l, num(at, "from"), num(at, "to"), unit);
+    if (unit[0])
+      put(&l, " %s", unit);
+    put(&l, " band.");
+  }
+  const double w = num(sw, "chaotic_width");
+  if (w > 0)
+    put(&l, " Chaotic bands total %.4g%s%s.", w, unit[0] ? " " : "", unit);
+  json_array_append_new(out, json_string(l.text));
+}
+
+static void comparison_findings(const json_t *c, const char *unit, json_t *out) {
+  line_t l = {.len = 0};
+  put(&l, "Variant %s against %s: ", str(c, "name"), str(c, "against"));
+  const double wa = num(c, "chaotic_width_a"), wb = num(c, "chaotic_width_b"),
+               pc = num(c, "chaotic_width_change_percent");
+  if (wa > 0 || wb > 0) {
+    put(&l, "chaotic width %.4g → %.4g", wa, wb);
+    if (isfinite(pc))
+      put(&l, " (%+.0f %%)", pc);
+    put(&l, "; ");
+  } else {
+    put(&l, "no chaotic band in either; ");
+  }
+  const json_t *rows = json_object_get(c, "rows");
+  double lo = INFINITY, hi = -INFINITY;
+  size_t changed = 0, k;
+  const json_t *row, *first_changed = NULL;
+  json_array_foreach(rows, k, row) {
+    const double d = num(row, "rms_change_um");
+    if (isfinite(d)) {
+      lo = fmin(lo, d);
+      hi = fmax(hi, d);
+    }
+    if (strcmp(str(row, "state_a"), str(row, "state_b"))) {
+      if (!changed)
+        first_changed = row;
+      ++changed;
+    }
+  }
+  if (isfinite(lo))
+    put(&l, "RMS changes by %+.3g to %+.3g µm per band; ", lo, hi);
+  if (changed) {
+    put(&l, "the state differs in %zu of %zu bands, first at ", changed, json_array_size(rows));
+    put_range(&l, num(first_changed, "from"), num(first_changed, "to"), unit);
+    put(&l, "%s%s (%s → %s).", unit[0] ? " " : "", unit, str(first_changed, "state_a"),
+        str(first_changed, "state_b"));
+  } else {
+    put(&l, "the same state in all %zu bands.", json_array_size(rows));
+  }
+  json_array_append_new(out, json_string(l.text));
+}
+
+/* Critical speeds closer to the operating range than API 684 allows: the design reviewer's first
+ * question. */
+static void critical_speed_findings(const json_t *summary, json_t *out) {
+  const json_t *crit =
+      json_object_get(json_object_get(json_object_get(summary, "modal"), "campbell"), "critical");
+  size_t i;
+  const json_t *c;
+  char line[512];
+  json_array_foreach(crit, i, c) {
+    if (json_is_true(json_object_get(c, "passed")))
+      continue;
+    const double margin = num(c, "margin_percent");
+    if (margin < 0)
+      snprintf(line, sizeof line, "Critical speed %.0f rpm (%.1f Hz, %s) lies inside the operating range.",
+               num(c, "speed_rpm"), num(c, "f_hz"), str(c, "excitation"));
+    else
+      snprintf(line, sizeof line,
+               "Critical speed %.0f rpm (%.1f Hz, %s) is %.1f %% from the operating range; API 684 asks for "
+               "%.1f %%.",
+               num(c, "speed_rpm"), num(c, "f_hz"), str(c, "excitation"), margin, num(c, "required_percent"));
+    json_array_append_new(out, json_string(line));
+  }
+}
+
+static void criteria_findings(const json_t *summary, json_t *out) {
+  const json_t *crit = json_object_get(summary, "criteria");
+  const size_t n = json_array_size(crit);
+  if (!n)
+    return;
+  line_t l = {.len = 0};
+  size_t passed = 0, k;
+  const json_t *c;
+  json_array_foreach(crit, k, c) {
+    passed += json_is_true(json_object_get(c, "passed"));
+  }
+  put(&l, "%zu of %zu criteria passed.", passed, n);
+  if (passed < n) {
+    put(&l, " Failed:");
+    size_t listed = 0;
+    json_array_foreach(crit, k, c) {
+      if (json_is_true(json_object_get(c, "passed")))
+        continue;
+      put(&l, "%s %s (%s; limit %s)", listed++ ? ";" : "", str(c, "name"), str(c, "value"), str(c, "limit"));
+    }
+    put(&l, ".");
+  }
+  json_array_append_new(out, json_string(l.text));
+}
+
+json_t *gr__report_findings(const json_t *summary) {
+  json_t *out = json_array();
+  size_t i;
+  const json_t *o;
+  json_array_foreach(json_object_get(summary, "sweeps"), i, o) {
+    sweep_findings(o, out);
+  }
+  /* Variants are compared over the first sweep, so its unit is theirs. */
+  const char *unit = str(json_array_get(json_object_get(summary, "sweeps"), 0), "unit");
+  json_array_foreach(json_object_get(summary, "comparisons"), i, o) {
+    comparison_findings(o, unit, out);
+  }
+  critical_speed_findings(summary, out);
+  criteria_findings(summary, out);
+  return out;
+}
