@@ -29,6 +29,8 @@
 #include <jansson.h>
 
 #include "gearrotor/core.h"
+#include "gearrotor/model.h"
+#include "gearrotor/system.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -51,6 +53,15 @@ gr_status gr_report_write(const json_t *summary, const char *templates_dir, cons
  * out_dir/index.html, with style.css beside it; each study's report is out_dir/<name>/index.html. */
 gr_status gr_report_write_index(const json_t *runs, const char *templates_dir, const char *out_dir,
                                 gr_error_t *err);
+
+/* Compiles templates_dir/index.html, runs.html and every partial they name (recursively), and checks
+ * that style.css is readable: what gr_report_write needs, checked before a run computes anything.
+ * GR_E_INPUT for a template that does not parse (TEMPLATE:LINE:COL), GR_E_IO for a missing file. */
+gr_status gr_report_check_templates(const char *templates_dir, gr_error_t *err);
+
+/* Loads every user mesh (`mesh:` of a shaft, gear or bearing) the report would draw: a missing,
+ * empty or unreadable file, or one that is not a mesh, is GR_E_INPUT at the study's FILE:LINE:COL. */
+gr_status gr_report_check_meshes(const gr_system_t *sys, const gr_model_t *model, gr_error_t *err);
 
 #ifdef __cplusplus
 }

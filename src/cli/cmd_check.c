@@ -1,12 +1,15 @@
 #include "cli.h"
 
+#include "gearrotor/report.h"
+
 #include <string.h>
 
 const char gr_cli_check_help[] =
     "Usage: gearrotor check FILE...\n"
     "\n"
     "Validates study files without running anything: YAML syntax, unknown or missing keys, types,\n"
-    "units, physical ranges, references between components, and that a model can be assembled.\n"
+    "units, physical ranges, references between components, that a model can be assembled, the\n"
+    "variants, and that every user mesh file loads.\n"
     "Every problem is reported as FILE:LINE:COLUMN: error: KEY: VALUE: what is allowed.\n"
     "\n"
     "Exit status: 0 every file is valid, 2 at least one is not.\n";
@@ -28,7 +31,9 @@ int gr_cli_check(int argc, char **argv) {
     if (rc == 0) {
       gr_error_t err;
       gr_error_init(&err);
-      const gr_status vst = gr_config_check_variants(argv[i], &sys, &err);
+      gr_status vst = gr_config_check_variants(argv[i], &sys, &err);
+      if (vst == GR_OK)
+        vst = gr_report_check_meshes(&sys, &model, &err);
       if (vst != GR_OK) {
         gr_cli_report(&err);
         rc = gr_status_exit_code(vst);

@@ -2,6 +2,7 @@
 #include "cli.h"
 
 #include <cblas.h>
+#include <signal.h>
 #include <string.h>
 
 #ifndef GR_VERSION
@@ -57,6 +58,9 @@ int main(int argc, char **argv) {
   /* gearrotor parallelises over operating points (Campbell speeds, sweep chunks); BLAS threads
    * inside each small dense solve would only compete with those workers for the cores. */
   openblas_set_num_threads(1);
+  /* Past a file-size limit (ulimit -f) a write must fail with EFBIG and be reported as an I/O error
+   * that removes the half-written report, not kill the process and leave the folder behind. */
+  signal(SIGXFSZ, SIG_IGN);
   if (argc < 2)
     return gr_cli_run(1, argv);
   const char *cmd = argv[1];

@@ -1018,11 +1018,18 @@ gr_status gr_study_run(const char *study_path, const gr_run_options_t *options, 
     gr_model_free(&r->model);
     gr_system_free(&r->sys);
   }
+  /* The templates are used last; a broken one must not cost the whole run. */
+  if (st == GR_OK && ((st = gr_report_check_templates(options->templates_dir, err)) != GR_OK ||
+                      (st = gr_report_check_meshes(&r->sys, &r->model, err)) != GR_OK)) {
+    gr_model_free(&r->model);
+    gr_system_free(&r->sys);
+  }
   if (st != GR_OK) {
     free(r);
     return st;
   }
-  if (mkdir(options->out_root, 0777) != 0 && errno != EEXIST) {
+  const bool created_root = mkdir(options->out_root, 0777) == 0;
+  if (!created_root && errno != EEXIST) {
     st = gr_error_add(err, GR_E_IO, "run: %s: cannot create (%s)", options->out_root, strerror(errno));
   } else {
     snprintf(result->study_dir, sizeof result->study_dir, "%s/%s", options->out_root, r->sys.name);
@@ -1047,6 +1054,8 @@ gr_status gr_study_run(const char *study_path, const gr_run_options_t *options, 
   }
   if (st != GR_OK && r->dir[0])
     remove_tree(r->dir);
+  if (st != GR_OK && created_root)
+    rmdir(options->out_root); /* only if empty: a failed run leaves no folder it made */
   result->wall_seconds = now() - r->started;
   for (size_t i = 0; i < GR_MAX_SWEEPS; ++i)
     gr_sweep_free(&r->sweeps[i]);

@@ -11,3 +11,10 @@ add_test(NAME report_browser_run
          COMMAND ${PROJECT_SOURCE_DIR}/tests/report/browser_check.sh --run $<TARGET_FILE:gearrotor-cli>
                  ${PROJECT_SOURCE_DIR}/tests/data/report-smoke.yaml ${CMAKE_CURRENT_BINARY_DIR}/browser-run)
 set_tests_properties(report_browser_run PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
+
+# Bad input end to end through `run` (and `check`): the study catalogue, study sections, variants,
+# user meshes, templates, unwritable output and a full disk; nothing may be left behind.
+add_test(NAME cli_run_catalogue
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_catalogue.sh $<TARGET_FILE:gearrotor-cli> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/run-catalogue)
+set_tests_properties(cli_run_catalogue PROPERTIES TIMEOUT 900 ENVIRONMENT "OPENBLAS_NUM_THREADS=1")

@@ -1,0 +1,121 @@
+#!/usr/bin/env bash
+# Bad input end to end through `gearrotor run` (and `check`), as issue 8 asks: each case must give the
+# right exit status, one clear message (FILE:LINE:COL where there is one) and leave no report folder.
+#   1. every tests/config/bad/*.yaml through `run -o`;
+#   2. tests/cli/bad-run/*.yaml (study sections, variants, user meshes) through `check` and `run -o`;
+#   3. templates missing or malformed, output not writable, disk full (a file-size limit), missing
+#      study file, and an older report kept intact when a new run fails.
+# Usage: run_catalogue.sh GEARROTOR SOURCE_DIR WORK_DIR
+set -u
+bin=$1
+src=$2
+work=$3
+rm -rf "$work"
+mkdir -p "$work"
+pass=0
+fail=0
+failed() {
+  echo "FAIL $1"
+  fail=$((fail + 1))
+}
+
+# expect_failure NAME WANT_RC WANT_POS WANT_TEXT OUT_DIR -- COMMAND...
+# WANT_POS is "FILE:LINE:COL" (or "" when the error has no position).
+expect_failure() {
+  local name=$1 want_rc=$2 want_pos=$3 want_text=$4 out=$5
+  shift 6
+  "$@" >"$work/stdout" 2>"$work/stderr"
+  local rc=$?
+  local err
+  err=$(cat "$work/stderr")
+  if [ "$rc" -ne "$want_rc" ]; then
+    failed "$name: exit status $rc, expected $want_rc -> $err"
+    return
+  fi
+  if [ -s "$work/stdout" ]; then
+    failed "$name: unexpected output on stdout: $(head -c 300 "$work/stdout")"
+    return
+  fi
+  if [ -n "$want_pos" ] && ! grep -qF -- "$want_pos:" <<<"$err"; then
+    failed "$name: message does not name $want_pos -> $err"
+    return
+  fi
+  if ! grep -qF -- "$want_text" <<<"$err"; then
+    failed "$name: message lacks '$want_text' -> $err"
+    return
+  fi
+  if [ -n "$out" ] && [ -e "$out" ] && [ -n "$(ls -A "$out")" ]; then
+    failed "$name: left files behind in $out: $(ls -A "$out" | head -5 | tr '\n' ' ')"
+    return
+  fi
+  pass=$((pass + 1))
+}
+
+header_case() { # FILE COMMAND...: the case's expectation is its first line, `# expect: LINE:COL TEXT`
+  local f=$1
+  shift
+  local spec
+  spec=$(head -n 1 "$f")
+  spec=${spec#\# expect: }
+  local name
+  name=$(basename "$f")
+  rm -rf "$work/out"
+  expect_failure "$* $name" 2 "$name:${spec%% *}" "${spec#* }" "$work/out" -- "$@" "$f"
+}
+
+# 1. The study-file catalogue through `run`.
+for f in "$src"/tests/config/bad/*.yaml; do
+  header_case "$f" "$bin" run --quiet -o "$work/out"
+done
+
+# 2. Study sections, variants and user meshes, through both commands.
+for f in "$src"/tests/cli/bad-run/*.yaml; do
+  header_case "$f" "$bin" check
+  header_case "$f" "$bin" run --quiet -o "$work/out"
+done
+
+# 3. What lies outside the study file. A valid, small study:
+study="$src/tests/data/report-smoke.yaml"
+
+# Templates: missing folder, a missing partial, a partial that does not parse.
+rm -rf "$work/out"
+GEARROTOR_TEMPLATES="$work/no-templates" expect_failure "templates missing" 4 "" "no-templates/index.html" \
+  "$work/out" -- "$bin" run --quiet -o "$work/out" "$study"
+cp -r "$src/templates" "$work/tpl-partial"
+rm "$work/tpl-partial/partials/sweeps.html"
+line=$(grep -n '{{> *sweeps *}}' "$work/tpl-partial/index.html" | head -1 | cut -d: -f1)
+GEARROTOR_TEMPLATES="$work/tpl-partial" expect_failure "template partial missing" 4 \
+  "$work/tpl-partial/index.html:$line" "partial 'sweeps'" "$work/out" -- "$bin" run --quiet -o "$work/out" "$study"
+cp -r "$src/templates" "$work/tpl-bad"
+printf '<p>{{#modal}}never closed</p>\n' >>"$work/tpl-bad/partials/summary.html"
+GEARROTOR_TEMPLATES="$work/tpl-bad" expect_failure "template malformed" 2 "$work/tpl-bad/partials/summary.html" \
+  "modal" "$work/out" -- "$bin" run --quiet -o "$work/out" "$study"
+
+# The study file itself missing, and a folder given as the study.
+expect_failure "study missing" 4 "" "no-such-study.yaml" "$work/out" -- "$bin" run --quiet -o "$work/out" \
+  "$work/no-such-study.yaml"
+expect_failure "study is a folder" 4 "" "$work" "$work/out" -- "$bin" run --quiet -o "$work/out" "$work"
+
+# Output not writable: the output folder's parent is a file (permissions do not stop root).
+: >"$work/a-file"
+expect_failure "output not writable" 4 "" "$work/a-file/out" "" -- "$bin" run --quiet -o "$work/a-file/out" "$study"
+
+# Disk full, simulated by a file-size limit: the write fails (EFBIG) and the half-written report goes.
+rm -rf "$work/out"
+expect_failure "disk full" 4 "" "File too large" "$work/out" -- bash -c 'ulimit -f 16; exec "$@"' _ "$bin" run \
+  --quiet -o "$work/out" "$study"
+
+# An older report at the target survives a failed run untouched.
+mkdir -p "$work/keep/report-smoke"
+echo "older report" >"$work/keep/report-smoke/index.html"
+bash -c 'ulimit -f 16; exec "$@"' _ "$bin" run --quiet -o "$work/keep" "$study" >/dev/null 2>&1
+rc=$?
+if [ "$rc" -ne 4 ] || [ "$(cat "$work/keep/report-smoke/index.html")" != "older report" ] ||
+  [ "$(ls -A "$work/keep")" != "report-smoke" ]; then
+  failed "older report kept: exit $rc, folder now: $(ls -A "$work/keep" | tr '\n' ' ')"
+else
+  pass=$((pass + 1))
+fi
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
