@@ -257,6 +257,13 @@ typedef struct {
   gr_source_t src;
 } gr_render_options_t;
 
+/* What a run may use at most (the `budget` section); 0 = not stated: the machine's physical memory
+ * and the free space of the output's file system. Checked against an estimate before a run starts. */
+typedef struct {
+  double memory, disk; /* bytes */
+  gr_source_t memory_src, disk_src;
+} gr_budget_t;
+
 /* ---------------------------------------------------------------------------------------------------
  * What a study runs (`analyses`), its variants and its acceptance criteria (docs/study-format.md). */
 
@@ -357,6 +364,7 @@ typedef struct {
   gr_solver_options_t solver;
   gr_simulate_options_t simulate;
   gr_render_options_t render;
+  gr_budget_t budget;
 
   gr_analyses_t analyses;
   size_t n_variants;

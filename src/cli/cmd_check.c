@@ -2,7 +2,9 @@
 
 #include "gearrotor/report.h"
 
+#include <math.h>
 #include <string.h>
+#include <unistd.h>
 
 const char gr_cli_check_help[] =
     "Usage: gearrotor check FILE...\n"
@@ -42,7 +44,10 @@ int gr_cli_check(int argc, char **argv) {
                sys.n_shafts, sys.n_gears, sys.n_bearings, sys.n_meshes, model.n_nodes, model.n_dof);
         if (sys.n_variants)
           printf("; %zu variant%s", sys.n_variants, sys.n_variants == 1 ? "" : "s");
-        printf(")\n");
+        gr_run_estimate_t need;
+        gr_report_estimate(&sys, (int)sysconf(_SC_NPROCESSORS_ONLN), &need);
+        printf("; a run needs up to about %.0f MB of memory and %.0f MB of disk)\n", ceil(need.memory / 1e6),
+               ceil(need.disk / 1e6));
       }
       gr_model_free(&model);
       gr_system_free(&sys);

@@ -78,6 +78,12 @@ static const gr__keydef top_keys[] = {
     KIND("solver", GR__K_MAP, 0),        KIND("simulate", GR__K_MAP, 0),
     KIND("render", GR__K_MAP, 0),        KIND("analyses", GR__K_MAP, 0),
     KIND("variants", GR__K_LIST, 0),     KIND("criteria", GR__K_LIST, 0),
+    KIND("budget", GR__K_MAP, 0),
+};
+
+static const gr__keydef budget_keys[] = {
+    POSITIVE("memory", GR_Q_DATA, 0),
+    POSITIVE("disk", GR_Q_DATA, 0),
 };
 
 static const gr__keydef study_keys[] = {NAME("name", 0), KIND("title", GR__K_TEXT, 0)};
@@ -1403,6 +1409,17 @@ static void parse_render(loader_t *L, const gr__ynode *node, const char *path) {
     o->fps = (int)n;
 }
 
+static void parse_budget(loader_t *L, const gr__ynode *node, const char *path) {
+  gr_budget_t *b = &L->sys->budget;
+  gr__map m;
+  if (!node || !gr__map_open(&m, &L->c, node, path, budget_keys, N_OF(budget_keys)))
+    return;
+  if (gr__get_num(&m, "memory", &b->memory) == GR__GOT_OK)
+    set_src(L, &b->memory_src, gr__map_at(&m, "memory"));
+  if (gr__get_num(&m, "disk", &b->disk) == GR__GOT_OK)
+    set_src(L, &b->disk_src, gr__map_at(&m, "disk"));
+}
+
 static void parse_reference(loader_t *L, const gr__ynode *node, const char *path) {
   gr_system_t *sys = L->sys;
   gr__map m;
@@ -1798,6 +1815,7 @@ static void walk(loader_t *L, const gr__ynode *root) {
   parse_analyses(L, gr__map_value(&top, "analyses"), "analyses");
   parse_variants(L, gr__map_value(&top, "variants"), "variants");
   parse_criteria(L, gr__map_value(&top, "criteria"), "criteria");
+  parse_budget(L, gr__map_value(&top, "budget"), "budget");
 }
 
 static void init_defaults(gr_system_t *sys) {

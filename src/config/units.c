@@ -104,6 +104,14 @@ static const unit_def units[] = {
 
     {"N/m^1.5", GR_Q_HERTZ, 1.0},
     {"N/mm^1.5", GR_Q_HERTZ, 3.1622776601683793e4}, /* (1e-3 m)^-1.5 = 10^4.5 */
+
+    {"B", GR_Q_DATA, 1.0},
+    {"kB", GR_Q_DATA, 1e3},
+    {"MB", GR_Q_DATA, 1e6},
+    {"GB", GR_Q_DATA, 1e9},
+    {"KiB", GR_Q_DATA, 1024.0},
+    {"MiB", GR_Q_DATA, 1048576.0},
+    {"GiB", GR_Q_DATA, 1073741824.0},
 };
 
 #define N_UNITS (sizeof units / sizeof units[0])
@@ -135,6 +143,7 @@ static const struct {
     [GR_Q_TIME] = {"time (s)", "a time", "s, ms, us"},
     [GR_Q_INVERSE_TIME] = {"inverse time (1/s)", "an inverse time", "1/s"},
     [GR_Q_HERTZ] = {"Hertz contact constant (N/m^1.5)", "a Hertz contact constant", "N/m^1.5, N/mm^1.5"},
+    [GR_Q_DATA] = {"amount of data (bytes)", "an amount of data", "B, kB, MB, GB, KiB, MiB, GiB"},
 };
 
 const char *gr_quantity_name(gr_quantity q) {

@@ -6,10 +6,12 @@
 #include "gearrotor/template.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #define PATH_BUF 4096
@@ -101,4 +103,109 @@ gr_status gr_report_check_meshes(const gr_system_t *sys, const gr_model_t *model
   const gr_status st = gr_render_scene_build(sys, model, NULL, &scene, err);
   gr_render_scene_free(scene);
   return st;
+}
+
+/* ---- resources ---- */
+
+/* Peak resident size of a run with no sweep: the shared libraries (LLVM through OSMesa, assimp,
+ * libav, OpenBLAS) and the renderer's buffers; measured 200-235 MB on Debian 12 (bench/results
+ * *-study.txt), rounded up. */
+#define BASE_MEMORY 250e6
+/* Upper sizes of one figure (2x PNG plus SVG) and of one H.264 pixel, from the reports of the paper's
+ * studies (up to 0.8 MB per figure, 0.003 B per pixel of a mode video), with a margin. */
+#define FIGURE_BYTES    1.5e6
+#define VIDEO_PIXEL     0.02
+#define WATERFALL_BYTES 8192.0 /* a point's waterfall row and spectral peaks */
+#define PROBES_RECORDED 4.0    /* the sweep probe, its rate, and two more for the figures */
+
+static size_t sweep_points(const gr_sweep_spec_t *s) {
+  if (s->n_values)
+    return s->n_values;
+  const bool speed = !strcmp(s->param, "speed") || !strcmp(s->param, "operating.speed");
+  const double from = speed ? s->from : strtod(s->from_text, NULL),
+               to = speed ? s->to : strtod(s->to_text, NULL),
+               step = speed ? s->step : strtod(s->step_text, NULL);
+  return step > 0 && to >= from ? (size_t)floor((to - from) / step + 1e-9) + 1 : 1;
+}
+
+void gr_report_estimate(const gr_system_t *sys, int jobs, gr_run_estimate_t *out) {
+  memset(out, 0, sizeof *out);
+  const gr_analyses_t *a = &sys->analyses;
+  const double cases = 1.0 + (double)sys->n_variants, workers = jobs > 0 ? jobs : 1;
+  /* Samples per revolution as a sweep raises them (5 per mesh cycle of a 40-tooth pinion and more). */
+  double spr = sys->simulate.samples_per_rev;
+  for (size_t i = 0; i < sys->n_meshes; ++i) {
+    const double teeth = sys->gears[sys->meshes[i].gear1].teeth;
+    while (spr < 5 * teeth)
+      spr *= 2;
+  }
+  double record = 0, points_memory = 0, points = 0, data = 0;
+  for (size_t i = 0; i < a->n_sweeps; ++i) {
+    const gr_sweep_spec_t *s = &a->sweeps[i];
+    const double revs = s->revs > 0 ? s->revs : sys->simulate.revs, n = (double)sweep_points(s);
+    /* Every point keeps its Poincare samples (value and rate, one per revolution at most) and its
+     * waterfall row until the report is written; each worker holds one point's time record. */
+    points_memory += cases * n * (2 * 8 * revs + WATERFALL_BYTES);
+    record = fmax(record, (revs * spr + 1) * PROBES_RECORDED * 8);
+    points += cases * n;
+    data += cases * n * (2 * 8 * revs + WATERFALL_BYTES); /* the journal of finished chunks */
+  }
+  out->sweep_points = (size_t)points;
+  out->memory = BASE_MEMORY + points_memory + workers * record;
+  const double pixels = (double)sys->render.width * sys->render.height;
+  const double figures = 2.0 /* assembly, Campbell */ + (double)a->modes_count + 4.0 * (double)a->n_sweeps +
+                         5.0 * (double)a->n_snapshots;
+  out->disk =
+      figures * FIGURE_BYTES + (double)a->n_mode_videos * sys->render.frames * pixels * VIDEO_PIXEL + data;
+}
+
+static void say_bytes(char *buf, size_t len, double b) {
+  if (b >= 1e9)
+    snprintf(buf, len, "%.1f GB", b / 1e9);
+  else
+    snprintf(buf, len, "%.0f MB", ceil(b / 1e6));
+}
+
+gr_status gr_report_check_budget(const gr_system_t *sys, int jobs, const char *out_root, gr_error_t *err) {
+  gr_run_estimate_t e;
+  gr_report_estimate(sys, jobs, &e);
+  char need[32], have[32];
+  const gr_budget_t *b = &sys->budget;
+  double memory = b->memory;
+  if (memory <= 0) {
+    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+    memory = pages > 0 && page > 0 ? 0.9 * (double)pages * (double)page : INFINITY;
+  }
+  if (e.memory > memory) {
+    say_bytes(need, sizeof need, e.memory);
+    say_bytes(have, sizeof have, memory);
+    if (b->memory > 0)
+      return gr_error_add(
+          err, GR_E_INPUT,
+          "%s:%d:%d: error: budget.memory: %s: this study needs about %s (%zu sweep points over "
+          "%d workers); raise the budget, or use fewer points, revolutions or jobs",
+          b->memory_src.file, b->memory_src.line, b->memory_src.column, have, need, e.sweep_points, jobs);
+    return gr_error_add(err, GR_E_INPUT,
+                        "run: this study needs about %s of memory (%zu sweep points over %d workers) and the "
+                        "machine has %s; use fewer points, revolutions or jobs",
+                        need, e.sweep_points, jobs, have);
+  }
+  double disk = b->disk;
+  struct statvfs fs;
+  const double free_space =
+      statvfs(out_root, &fs) == 0 ? (double)fs.f_bavail * (double)fs.f_frsize : INFINITY;
+  if (disk <= 0 || disk > free_space)
+    disk = free_space;
+  if (e.disk > disk) {
+    say_bytes(need, sizeof need, e.disk);
+    say_bytes(have, sizeof have, disk);
+    if (b->disk > 0 && disk == b->disk)
+      return gr_error_add(err, GR_E_INPUT,
+                          "%s:%d:%d: error: budget.disk: %s: this study's report needs about %s (%zu sweep "
+                          "points, videos and figures); raise the budget or draw less",
+                          b->disk_src.file, b->disk_src.line, b->disk_src.column, have, need, e.sweep_points);
+    return gr_error_add(err, GR_E_IO, "run: %s: the report needs about %s and only %s is free there",
+                        out_root, need, have);
+  }
+  return GR_OK;
 }

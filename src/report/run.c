@@ -1036,7 +1036,10 @@ gr_status gr_study_run(const char *study_path, const gr_run_options_t *options, 
     snprintf(r->dir, sizeof r->dir, "%s.tmp-%ld", result->study_dir, (long)getpid());
     r->summary = json_object();
     r->timings = json_array();
-    st = run_all(r, result, err);
+    /* Say before the first sweep point, not after an hour, that the run will not fit. */
+    st = gr_report_check_budget(&r->sys, options->jobs > 0 ? options->jobs : 1, options->out_root, err);
+    if (st == GR_OK)
+      st = run_all(r, result, err);
   }
   if (st == GR_OK) {
     /* Replace an older report only now that the new one is complete. */

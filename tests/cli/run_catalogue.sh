@@ -105,6 +105,15 @@ rm -rf "$work/out"
 expect_failure "disk full" 4 "" "File too large" "$work/out" -- bash -c 'ulimit -f 16; exec "$@"' _ "$bin" run \
   --quiet -o "$work/out" "$study"
 
+# Budgets: a study whose own budget is too small says so, at the budget's line, before computing.
+n=$(($(wc -l <"$study") + 2))
+{ cat "$study"; printf '\nbudget: {memory: 20 MB}\n'; } >"$work/budget-memory.yaml"
+expect_failure "memory budget" 2 "budget-memory.yaml:$n:18" "budget.memory: 20 MB: this study needs about" \
+  "$work/out" -- "$bin" run --quiet -o "$work/out" "$work/budget-memory.yaml"
+{ cat "$study"; printf '\nbudget: {disk: 1 MB}\n'; } >"$work/budget-disk.yaml"
+expect_failure "disk budget" 2 "budget-disk.yaml:$n:16" "budget.disk: 1 MB: this study's report needs about" \
+  "$work/out" -- "$bin" run --quiet -o "$work/out" "$work/budget-disk.yaml"
+
 # An older report at the target survives a failed run untouched.
 mkdir -p "$work/keep/report-smoke"
 echo "older report" >"$work/keep/report-smoke/index.html"

@@ -144,6 +144,7 @@ static void test_quantity_tables(void **state) {
       [GR_Q_TIME] = "1 s",
       [GR_Q_INVERSE_TIME] = "1 1/s",
       [GR_Q_HERTZ] = "1 N/m^1.5",
+      [GR_Q_DATA] = "1 B",
   };
   for (int q = 0; q < GR_Q_COUNT; q++) {
     assert_non_null(gr_quantity_name((gr_quantity)q));
