@@ -93,6 +93,8 @@ typedef struct {
   double spin_ratio;
 } gr_unbalance_t;
 
+typedef struct gr_reduced gr_reduced_t; /* the reduced model for time integration (below) */
+
 typedef struct {
   size_t n_nodes;
   gr_node_t *nodes;
@@ -129,6 +131,10 @@ typedef struct {
 
   double *f_gravity; /* static load vector from gravity, N and N m */
   double *f_torque;  /* static load vector from the drive and load torques */
+
+  /* The reduced model gr_simulate integrates (gr_model_reduce_study, from solver.reduction), or NULL:
+   * the full model. Owned by the model. */
+  gr_reduced_t *reduced;
 } gr_model_t;
 
 /* Builds the model of a validated system. Errors name the entity and its source line. */
@@ -180,6 +186,67 @@ typedef struct {
  * n_harmonics: how many harmonics to return (<= GR_MAX_HARMONICS). */
 gr_status gr_mesh_iso6336(const gr_gear_t *driver, const gr_gear_t *driven, double torque, size_t n_harmonics,
                           gr_iso6336_t *out, gr_error_t *err);
+
+/* ---- Reduced model for time integration (src/model/reduce.c) ----
+ *
+ * Craig-Bampton: the coordinates q are the boundary DOF, physical and exact (both gear nodes of every
+ * mesh and every unbalanced node, whole, then the x, y of every bearing), followed by k fixed-interface
+ * modes and the interior static response to the constant loads; x = T q. The reduced model is a
+ * gr_model_t of its own (M, K, C, G, K_struct, C_struct = T^T (.) T, loads T^T f, force elements with
+ * their DOF and nodes renumbered), so gr_forces_create and the integrators run on it unchanged.
+ * When it is built, its undamped frequencies at `speed` (with G, mean mesh stiffness, in-contact
+ * bearings) are compared with the full model's below f_limit; auto adds modes until they agree. */
+
+typedef struct {
+  int modes;        /* fixed-interface modes kept; 0 = auto (the fewest that meet the bound) */
+  double speed;     /* driver speed of the check, rad/s: the top of the study's speeds */
+  double f_limit;   /* Hz; 0 = 3 x the highest forcing frequency (mesh, ball passage, shaft) at speed */
+  double tolerance; /* relative frequency error allowed; 0 = 0.005 */
+} gr_reduce_options_t;
+
+struct gr_reduced {
+  gr_model_t model;       /* in reduced coordinates (no nodes; model.n_dof = boundary + modes + static) */
+  size_t n_full;          /* DOF of the full model */
+  size_t n_boundary;      /* physical coordinates, first in q */
+  size_t *boundary;       /* n_boundary: full DOF of each */
+  size_t *reduced_index;  /* n_full: coordinate of a boundary DOF in q, SIZE_MAX for interior DOF */
+  size_t n_modes;         /* fixed-interface modes kept */
+  size_t n_static;        /* static correction vectors (gravity, torques away from the boundary) */
+  bool auto_modes;        /* n_modes chosen by the check */
+  double *T;              /* n_full x model.n_dof, column-major: x = T q */
+  double *P;              /* model.n_dof x n_full: q = P x, exact for x in the span of T */
+  double speed;           /* rad/s, the speed of the check */
+  double f_limit;         /* Hz */
+  double tolerance;       /* relative */
+  size_t n_checked;       /* full-model frequencies compared (those up to f_limit) */
+  double max_error;       /* largest relative error among them */
+  double max_error_at;    /* full-model frequency of that error, Hz */
+  double f_highest;       /* highest frequency of the reduced model, Hz (what limits an explicit step) */
+};
+
+/* Builds the reduced model of a full one, checked as above. Errors: the bound not met with the
+ * modes asked for, a structure that moves with the boundary held (no reduced model exists). */
+gr_status gr_model_reduce(const gr_model_t *model, const gr_reduce_options_t *opt, gr_reduced_t **out,
+                          gr_error_t *err);
+void gr_reduced_free(gr_reduced_t *r);
+
+/* model->reduced from the study's solver.reduction, checked at gr_reduce_check_speed (called by
+ * gr_model_build). auto leaves NULL where no reduced model exists; a number that fails the bound is
+ * an error. */
+gr_status gr_model_reduce_study(const gr_system_t *sys, gr_model_t *model, gr_error_t *err);
+/* The highest driver speed of a study: operating speed and range, speed sweeps, snapshots (rad/s). */
+double gr_reduce_check_speed(const gr_system_t *sys);
+/* 3 x the highest forcing frequency at driver speed `speed`, Hz: the default f_limit. */
+double gr_reduce_forcing_limit(const gr_model_t *model, double speed);
+
+/* x = T q (n_full entries) and q = P x (model.n_dof entries). */
+void gr_reduced_expand(const gr_reduced_t *r, const double *q, double *x);
+void gr_reduced_project(const gr_reduced_t *r, const double *x, double *q);
+/* One physical DOF from q: read directly on the boundary, recovered as a row of T q inside. */
+double gr_reduced_value(const gr_reduced_t *r, size_t dof, const double *q);
+/* "reduced model: 48 coordinates (20 boundary DOF, kept 26 modes, 2 static), max error 0.120 %
+ * below 16000 Hz (31 frequencies at 8000 rpm)", or "full model (no reduction)" for NULL. */
+void gr_reduced_summary(const gr_reduced_t *r, char *buf, size_t len);
 
 /* ---- Element matrices (exposed for validation tests) ---- */
 

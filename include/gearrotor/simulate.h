@@ -50,6 +50,7 @@ typedef struct {
   const double *x0, *v0;    /* initial state (n_dof each), or NULL for the static equilibrium */
   const gr_probe_t *probes; /* probes to record (copied), or NULL for gr_probes_default */
   size_t n_probes;
+  bool full_model; /* integrate the full model even when it carries a reduced one (model->reduced) */
 } gr_simulate_request_t;
 
 /* A request filled from the study's solver and simulate sections at its operating speed. */
@@ -61,8 +62,9 @@ typedef struct {
   size_t n_samples;
   double *t;      /* n_samples */
   double *values; /* n_samples x n_probes, row-major (one row per sample) */
-  size_t n_dof;
-  double *x_final; /* final state, for continuation */
+  size_t n_dof;         /* of the full model: x_final and v_final are physical */
+  size_t n_coordinates; /* integrated: the reduced model's coordinates, or n_dof */
+  double *x_final;      /* final state, for continuation */
   double *v_final;
   gr_solve_stats_t stats;
   double wall_seconds;

@@ -227,7 +227,10 @@ typedef struct {
   double rtol, atol;        /* adaptive solvers: relative and absolute tolerance (m, m/s) */
   long max_steps;           /* per output interval; 0 = default */
   bool allow_unstable_step; /* rk4: warn instead of refusing a step beyond the stability limit */
+  int reduction; /* time response on a reduced model (model.h): GR_REDUCTION_NONE, _AUTO or modes > 0 */
 } gr_solver_options_t;
+#define GR_REDUCTION_NONE 0
+#define GR_REDUCTION_AUTO (-1)
 
 /* Time-response settings of a study (the `simulate` section). */
 typedef struct {

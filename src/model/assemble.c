@@ -508,6 +508,7 @@ gr_status gr_model_build(const gr_system_t *sys, gr_model_t *m, gr_error_t *err)
       m->f_gravity[i] += m->M[i + n * j] * sys->options.gravity[d];
   }
   add_torques(m, sys);
+  st = gr_model_reduce_study(sys, m, err);
 
 done:
   for (size_t s = 0; pos && s < sys->n_shafts; ++s)
@@ -541,5 +542,6 @@ void gr_model_free(gr_model_t *m) {
   free(m->meshes);
   free(m->f_gravity);
   free(m->f_torque);
+  gr_reduced_free(m->reduced);
   memset(m, 0, sizeof *m);
 }

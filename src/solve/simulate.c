@@ -180,31 +180,37 @@ static void eval_tangent(void *ctx, double t, const double *x, const double *v, 
 typedef struct {
   gr_simulation_t *sim;
   const gr_forces_t *forces;
+  const gr_reduced_t *reduced; /* NULL: the state is the full one */
 } record_ctx_t;
 
-static double probe_value(const gr_probe_t *p, const gr_forces_t *forces, double t, const double *x,
+/* A DOF of the state the integrator carries: physical, or recovered from reduced coordinates. */
+static double dof_value(const gr_reduced_t *red, size_t dof, const double *q) {
+  return red ? gr_reduced_value(red, dof, q) : q[dof];
+}
+
+static double probe_value(const gr_probe_t *p, const record_ctx_t *rc, double t, const double *x,
                           const double *v) {
   gr_mesh_state_t ms;
   gr_bearing_state_t bs;
   switch (p->kind) {
   case GR_PROBE_DOF:
-    return x[p->index];
+    return dof_value(rc->reduced, p->index, x);
   case GR_PROBE_DOF_VELOCITY:
-    return v[p->index];
+    return dof_value(rc->reduced, p->index, v);
   case GR_PROBE_MESH_RATE:
-    gr_forces_mesh_state(forces, p->index, t, x, v, &ms);
+    gr_forces_mesh_state(rc->forces, p->index, t, x, v, &ms);
     return ms.rate;
   case GR_PROBE_MESH_DEFLECTION:
   case GR_PROBE_MESH_FORCE:
   case GR_PROBE_MESH_CONTACT:
-    gr_forces_mesh_state(forces, p->index, t, x, v, &ms);
+    gr_forces_mesh_state(rc->forces, p->index, t, x, v, &ms);
     return p->kind == GR_PROBE_MESH_DEFLECTION ? ms.deflection
            : p->kind == GR_PROBE_MESH_FORCE    ? ms.force
                                                : (double)ms.contact;
   case GR_PROBE_BEARING_FX:
   case GR_PROBE_BEARING_FY:
   case GR_PROBE_BEARING_CONTACT:
-    gr_forces_bearing_state(forces, p->index, t, x, v, &bs);
+    gr_forces_bearing_state(rc->forces, p->index, t, x, v, &bs);
     return p->kind == GR_PROBE_BEARING_FX   ? bs.fx
            : p->kind == GR_PROBE_BEARING_FY ? bs.fy
                                             : (double)bs.contact;
@@ -218,7 +224,7 @@ static int record(void *user, size_t index, double t, const double *x, const dou
   sim->t[index] = t;
   double *row = sim->values + index * sim->n_probes;
   for (size_t p = 0; p < sim->n_probes; ++p)
-    row[p] = probe_value(&sim->probes[p], rc->forces, t, x, v);
+    row[p] = probe_value(&sim->probes[p], rc, t, x, v);
   return 0;
 }
 
@@ -242,6 +248,31 @@ gr_status gr_static_start(const gr_model_t *model, const gr_forces_options_t *op
   return st;
 }
 
+/* The reduced model a run integrates: the model's own or, above the speed its bound was checked at,
+ * one checked at this speed (then *owned). NULL: the full model. */
+static gr_status pick_reduced(const gr_model_t *model, const gr_simulate_request_t *req, gr_reduced_t **owned,
+                              const gr_reduced_t **red, gr_error_t *err) {
+  *owned = NULL;
+  *red = NULL;
+  const gr_reduced_t *r = model->reduced;
+  if (!r || req->full_model)
+    return GR_OK;
+  if (req->speed <= r->speed * (1 + 1e-9)) {
+    *red = r;
+    return GR_OK;
+  }
+  const gr_reduce_options_t o = {
+      .modes = r->auto_modes ? 0 : (int)r->n_modes, .speed = req->speed, .tolerance = r->tolerance};
+  gr_status st = gr_model_reduce(model, &o, owned, err);
+  if (st != GR_OK)
+    return gr_error_add(err, st,
+                        "simulate at %.1f rpm: above the %.1f rpm the reduced model was checked at, and no "
+                        "reduced model meets the bound here",
+                        req->speed * 60 / (2 * GR_PI), r->speed * 60 / (2 * GR_PI));
+  *red = *owned;
+  return GR_OK;
+}
+
 gr_status gr_simulate(const gr_system_t *sys, const gr_model_t *model, const gr_simulate_request_t *req,
                       gr_simulation_t *out, gr_error_t *err) {
   memset(out, 0, sizeof *out);
@@ -259,7 +290,14 @@ gr_status gr_simulate(const gr_system_t *sys, const gr_model_t *model, const gr_
   if (n_samples > 50u * 1000 * 1000)
     return gr_error_add(err, GR_E_INPUT, "simulate: %zu samples requested; at most 5e7", n_samples);
 
-  gr_status st = GR_OK;
+  gr_reduced_t *owned = NULL;
+  const gr_reduced_t *red = NULL;
+  gr_status st = pick_reduced(model, req, &owned, &red, err);
+  if (st != GR_OK)
+    return st;
+  /* wm is what the integrator carries: the reduced coordinates q, or the full X. */
+  const gr_model_t *wm = red ? &red->model : model;
+  const size_t nw = wm->n_dof;
   if (req->probes && req->n_probes > 0) {
     out->probes = gr_calloc(req->n_probes, sizeof *out->probes, err);
     st = out->probes ? GR_OK : GR_E_NOMEM;
@@ -270,32 +308,35 @@ gr_status gr_simulate(const gr_system_t *sys, const gr_model_t *model, const gr_
   } else {
     st = gr_probes_default(sys, model, &out->probes, &out->n_probes, err);
   }
-  double *C = NULL, *t_out = NULL, *K_split = NULL, *C_split = NULL;
+  double *C = NULL, *t_out = NULL, *K_split = NULL, *C_split = NULL, *q = NULL;
   gr_forces_t *forces = NULL;
   if (st != GR_OK)
     goto fail;
   out->n_samples = n_samples;
   out->n_dof = n;
+  out->n_coordinates = nw;
   out->t = gr_calloc(n_samples, sizeof *out->t, err);
   out->values = gr_calloc(n_samples * out->n_probes, sizeof *out->values, err);
   out->x_final = gr_calloc(n, sizeof *out->x_final, err);
   out->v_final = gr_calloc(n, sizeof *out->v_final, err);
-  C = gr_calloc(n * n, sizeof *C, err);
-  K_split = gr_calloc(n * n, sizeof *K_split, err);
-  C_split = gr_calloc(n * n, sizeof *C_split, err);
+  C = gr_calloc(nw * nw, sizeof *C, err);
+  K_split = gr_calloc(nw * nw, sizeof *K_split, err);
+  C_split = gr_calloc(nw * nw, sizeof *C_split, err);
   t_out = gr_calloc(n_samples, sizeof *t_out, err);
-  if (!out->t || !out->values || !out->x_final || !out->v_final || !C || !t_out || !K_split || !C_split) {
+  q = red ? gr_calloc(2 * nw, sizeof *q, err) : NULL;
+  if (!out->t || !out->values || !out->x_final || !out->v_final || !C || !t_out || !K_split || !C_split ||
+      (red && !q)) {
     st = GR_E_NOMEM;
     goto fail;
   }
-  st = gr_forces_create(model, req->speed, &req->forces, &forces, err);
+  st = gr_forces_create(wm, req->speed, &req->forces, &forces, err);
   if (st != GR_OK)
     goto fail;
-  for (size_t i = 0; i < n * n; ++i) {
-    C[i] = model->C_struct[i] + req->speed * model->G[i];
+  for (size_t i = 0; i < nw * nw; ++i) {
+    C[i] = wm->C_struct[i] + req->speed * wm->G[i];
     /* The linearised mesh and bearing terms: what the IMEX solver may treat implicitly. */
-    K_split[i] = model->K[i] - model->K_struct[i];
-    C_split[i] = model->C[i] - model->C_struct[i];
+    K_split[i] = wm->K[i] - wm->K_struct[i];
+    C_split[i] = wm->C[i] - wm->C_struct[i];
   }
 
   if (req->x0 && req->v0) {
@@ -305,26 +346,34 @@ gr_status gr_simulate(const gr_system_t *sys, const gr_model_t *model, const gr_
     gr_error_add(err, st, "simulate at %.1f rpm: no static equilibrium to start from", rpm);
     goto fail;
   }
+  /* The static start lies in the reduced space (its basis carries the static responses), and so does
+   * the final state of an earlier reduced run: projecting them loses nothing. */
+  double *x = out->x_final, *v = out->v_final;
+  if (red) {
+    gr_reduced_project(red, out->x_final, q);
+    gr_reduced_project(red, out->v_final, q + nw);
+    x = q;
+    v = q + nw;
+  }
   /* Sample k sits at the exact instant (transient + k / samples_per_rev) revolutions. */
   const double t0 = 0, t_first = req->transient_revs * t_rev;
   for (size_t k = 0; k < n_samples; ++k)
     t_out[k] = t_first + (double)k * t_rev / req->samples_per_rev;
 
   force_ctx_t fctx = {.forces = forces};
-  const gr_ode2_t ode = {.n = n,
-                         .M = model->M,
+  const gr_ode2_t ode = {.n = nw,
+                         .M = wm->M,
                          .C = C,
-                         .K = model->K_struct,
+                         .K = wm->K_struct,
                          .force = eval_force,
                          .tangent = eval_tangent,
                          .ctx = &fctx,
                          .K_split = K_split,
                          .C_split = C_split};
-  record_ctx_t rctx = {.sim = out, .forces = forces};
+  record_ctx_t rctx = {.sim = out, .forces = forces, .reduced = red};
   struct timespec w0, w1;
   clock_gettime(CLOCK_MONOTONIC, &w0);
-  st = gr_integrate(&ode, &req->solver, t0, out->x_final, out->v_final, t_out, n_samples, record, &rctx,
-                    &out->stats, err);
+  st = gr_integrate(&ode, &req->solver, t0, x, v, t_out, n_samples, record, &rctx, &out->stats, err);
   clock_gettime(CLOCK_MONOTONIC, &w1);
   out->wall_seconds = (double)(w1.tv_sec - w0.tv_sec) + 1e-9 * (double)(w1.tv_nsec - w0.tv_nsec);
   if (st != GR_OK) {
@@ -332,18 +381,26 @@ gr_status gr_simulate(const gr_system_t *sys, const gr_model_t *model, const gr_
                  gr_solver_name(req->solver.kind));
     goto fail;
   }
+  if (red) {
+    gr_reduced_expand(red, x, out->x_final);
+    gr_reduced_expand(red, v, out->v_final);
+  }
   gr_forces_free(forces);
+  gr_reduced_free(owned);
   free(C);
   free(K_split);
   free(C_split);
   free(t_out);
+  free(q);
   return GR_OK;
 fail:
   gr_forces_free(forces);
+  gr_reduced_free(owned);
   free(C);
   free(K_split);
   free(C_split);
   free(t_out);
+  free(q);
   gr_simulation_free(out);
   return st;
 }

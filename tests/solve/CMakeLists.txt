@@ -9,3 +9,5 @@ target_include_directories(test_solve_internal PRIVATE ${PROJECT_SOURCE_DIR}/src
 # The LAPACK dense SUNLinearSolver against SUNDIALS' own dense solver.
 gr_test(test_solve_linsol SOURCES test_solve_linsol.c LIBS gr_solve)
 target_include_directories(test_solve_linsol PRIVATE ${PROJECT_SOURCE_DIR}/src/solve)
+# The reduced model in time: linear response and a nonlinear sweep point against the full model.
+gr_test(test_reduced_response SOURCES test_reduced_response.c LIBS gr_solve gr_config gr_model)

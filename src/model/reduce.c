@@ -1,0 +1,584 @@
+/* Reduced model for time integration (include/gearrotor/model.h, "Reduced model").
+ *
+ * Craig-Bampton component mode synthesis on the whole model: the boundary is every DOF a force
+ * element reads or loads (both gear nodes of each mesh, whole; the x, y of every bearing; the nodes
+ * that carry an unbalance, whole), the interior is everything else. The interior is represented by
+ * its static response to the boundary (constraint modes, exact for any boundary force law at rest),
+ * the lowest fixed-interface modes and the interior static response to the constant loads (gravity,
+ * torques applied away from the boundary), so the static equilibrium lies in the reduced space.
+ * Because the mesh and the nonlinear bearings touch boundary DOF only, K and K_struct differ only in
+ * their boundary block: one basis serves both, and the force elements run unchanged on the reduced
+ * coordinates with their DOF indices remapped. */
+#include "gearrotor/forces.h"
+#include "gearrotor/model.h"
+
+#include <cblas.h>
+#include <lapacke.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define NONE         SIZE_MAX
+#define DEFAULT_TOL  0.005
+#define RIGID_HZ     0.1 /* below this a frequency is a rigid-body motion (dgeev noise on lambda = 0) */
+#define FORCING_MULT 3.0 /* the bound holds up to this multiple of the highest forcing frequency */
+
+typedef struct {
+  size_t n, nb, ni, n_whole;
+  size_t *map;      /* n: full DOF -> boundary coordinate, NONE for interior */
+  size_t *bnd;      /* nb: full DOF of each boundary coordinate */
+  size_t *inr;      /* ni: full DOF of each interior DOF */
+  size_t *node_red; /* full node -> whole node of the reduced model, NONE */
+} partition_t;
+
+/* Interior operators shared by every trial number of modes. */
+typedef struct {
+  double *phi_ib; /* ni x nb: constraint modes -K_ii^-1 K_ib */
+  double *modes;  /* ni x ni: fixed-interface modes, M_ii-orthonormal, ascending */
+  double *w2;     /* ni: their eigenvalues (rad/s)^2 */
+  double *lu;     /* ni x ni: LU of K_ii, for the static vectors */
+  lapack_int *ipiv;
+  double *Mii; /* ni x ni */
+} interior_t;
+
+static void partition_free(partition_t *p) {
+  free(p->map);
+  free(p->bnd);
+  free(p->inr);
+  free(p->node_red);
+}
+
+static void interior_free(interior_t *in) {
+  free(in->phi_ib);
+  free(in->modes);
+  free(in->w2);
+  free(in->lu);
+  free(in->ipiv);
+  free(in->Mii);
+}
+
+static void add_boundary(partition_t *p, size_t dof) {
+  if (p->map[dof] == NONE) {
+    p->map[dof] = p->nb;
+    p->bnd[p->nb++] = dof;
+  }
+}
+
+/* Whole nodes first (6 coordinates each, in node order), so that a node-based element (unbalance)
+ * finds its x, y at 6 j and 6 j + 1 of the reduced model; then the bearings' x, y. */
+static gr_status partition_build(const gr_model_t *m, partition_t *p, gr_error_t *err) {
+  memset(p, 0, sizeof *p);
+  const size_t n = m->n_dof;
+  if (m->n_nodes == 0 || n != GR_DOF_PER_NODE * m->n_nodes)
+    return gr_error_add(err, GR_E_INTERNAL,
+                        "reduce: the model has %zu DOF on %zu nodes (6 per node expected)", n, m->n_nodes);
+  p->n = n;
+  p->map = malloc(n * sizeof *p->map);
+  p->bnd = malloc(n * sizeof *p->bnd);
+  p->inr = malloc(n * sizeof *p->inr);
+  p->node_red = malloc(m->n_nodes * sizeof *p->node_red);
+  if (!p->map || !p->bnd || !p->inr || !p->node_red) {
+    partition_free(p);
+    return gr_error_add(err, GR_E_NOMEM, "reduce: out of memory");
+  }
+  for (size_t i = 0; i < n; ++i)
+    p->map[i] = NONE;
+  for (size_t i = 0; i < m->n_nodes; ++i)
+    p->node_red[i] = NONE;
+  /* node_red first marks whole nodes (0), then numbers them. */
+  for (size_t k = 0; k < m->n_meshes; ++k)
+    for (int a = 0; a < 12; ++a)
+      p->node_red[m->meshes[k].dof[a] / GR_DOF_PER_NODE] = 0;
+  for (size_t k = 0; k < m->n_unbalance; ++k)
+    p->node_red[m->unbalance[k].node] = 0;
+  for (size_t node = 0; node < m->n_nodes; ++node) {
+    if (p->node_red[node] == NONE)
+      continue;
+    p->node_red[node] = p->n_whole++;
+    for (int d = 0; d < GR_DOF_PER_NODE; ++d)
+      add_boundary(p, gr_dof_index(node, (gr_dir)d));
+  }
+  for (size_t k = 0; k < m->n_bearings; ++k) {
+    add_boundary(p, m->bearings[k].dof_x);
+    add_boundary(p, m->bearings[k].dof_y);
+  }
+  for (size_t i = 0; i < n; ++i)
+    if (p->map[i] == NONE)
+      p->inr[p->ni++] = i;
+  return GR_OK;
+}
+
+/* out (nr x nc, column-major) = A(rows, cols) of the n x n matrix A. */
+static void submatrix(const double *A, size_t n, const size_t *rows, size_t nr, const size_t *cols, size_t nc,
+                      double *out) {
+  for (size_t j = 0; j < nc; ++j)
+    for (size_t i = 0; i < nr; ++i)
+      out[i + nr * j] = A[rows[i] + n * cols[j]];
+}
+
+static gr_status interior_build(const gr_model_t *m, const partition_t *p, interior_t *in, gr_error_t *err) {
+  memset(in, 0, sizeof *in);
+  const size_t n = p->n, ni = p->ni, nb = p->nb;
+  in->phi_ib = malloc((ni * nb > 0 ? ni * nb : 1) * sizeof(double));
+  in->modes = malloc(ni * ni * sizeof(double));
+  in->w2 = malloc(ni * sizeof(double));
+  in->lu = malloc(ni * ni * sizeof(double));
+  in->ipiv = malloc(ni * sizeof(lapack_int));
+  in->Mii = malloc(ni * ni * sizeof(double));
+  double *Mw = malloc(ni * ni * sizeof(double));
+  gr_status st = GR_OK;
+  if (!in->phi_ib || !in->modes || !in->w2 || !in->lu || !in->ipiv || !in->Mii || !Mw) {
+    st = gr_error_add(err, GR_E_NOMEM, "reduce: out of memory");
+    goto done;
+  }
+  submatrix(m->K_struct, n, p->inr, ni, p->inr, ni, in->lu);
+  submatrix(m->M, n, p->inr, ni, p->inr, ni, in->Mii);
+  /* The basis comes from the symmetric part: cross-coupled linear bearings make K_ii slightly
+   * non-symmetric, and any basis is fine as long as the frequency check passes. */
+  for (size_t j = 0; j < ni; ++j)
+    for (size_t i = 0; i < ni; ++i)
+      in->modes[i + ni * j] = 0.5 * (in->lu[i + ni * j] + in->lu[j + ni * i]);
+  memcpy(Mw, in->Mii, ni * ni * sizeof(double));
+  lapack_int info = LAPACKE_dsygvd(LAPACK_COL_MAJOR, 1, 'V', 'L', (lapack_int)ni, in->modes, (lapack_int)ni,
+                                   Mw, (lapack_int)ni, in->w2);
+  if (info != 0) {
+    st = gr_error_add(err, GR_E_NUMERIC, "reduce: fixed-interface eigenproblem failed (dsygvd info %d)",
+                      (int)info);
+    goto done;
+  }
+  if (!(in->w2[0] > 1e-12 * in->w2[ni - 1])) {
+    st = gr_error_add(err, GR_E_INPUT,
+                      "reduce: with the gears and bearings held, the rest of the structure can still move "
+                      "freely (lowest fixed-interface eigenvalue %g); no reduced model",
+                      in->w2[0]);
+    goto done;
+  }
+  submatrix(m->K_struct, n, p->inr, ni, p->bnd, nb, in->phi_ib);
+  for (size_t i = 0; i < ni * nb; ++i)
+    in->phi_ib[i] = -in->phi_ib[i];
+  info = LAPACKE_dgetrf(LAPACK_COL_MAJOR, (lapack_int)ni, (lapack_int)ni, in->lu, (lapack_int)ni, in->ipiv);
+  if (info == 0 && nb > 0)
+    info = LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', (lapack_int)ni, (lapack_int)nb, in->lu, (lapack_int)ni,
+                          in->ipiv, in->phi_ib, (lapack_int)ni);
+  if (info != 0)
+    st = gr_error_add(err, GR_E_NUMERIC, "reduce: interior stiffness is singular (dgetrf/dgetrs info %d)",
+                      (int)info);
+done:
+  free(Mw);
+  if (st != GR_OK)
+    interior_free(in);
+  return st;
+}
+
+/* M_ii inner product of two interior vectors. */
+static double m_dot(const interior_t *in, size_t ni, const double *a, const double *b, double *work) {
+  cblas_dgemv(CblasColMajor, CblasNoTrans, (int)ni, (int)ni, 1.0, in->Mii, (int)ni, b, 1, 0.0, work, 1);
+  return cblas_ddot((int)ni, a, 1, work, 1);
+}
+
+/* Interior basis Psi = [first k modes, static responses to the interior part of the constant loads]:
+ * each static vector is M_ii-orthogonalised against what is already there (twice, for round-off),
+ * and dropped when nothing is left of it. Returns the number of columns; psi has room for k + 2. */
+static size_t interior_basis(const gr_model_t *m, const partition_t *p, const interior_t *in, size_t k,
+                             double *psi, double *work) {
+  const size_t ni = p->ni;
+  memcpy(psi, in->modes, ni * k * sizeof(double));
+  size_t cols = k;
+  const double *loads[2] = {m->f_gravity, m->f_torque};
+  for (int l = 0; l < 2; ++l) {
+    if (!loads[l])
+      continue;
+    double *s = psi + ni * cols;
+    for (size_t i = 0; i < ni; ++i)
+      s[i] = loads[l][p->inr[i]];
+    if (cblas_dnrm2((int)ni, s, 1) == 0.0)
+      continue;
+    LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', (lapack_int)ni, 1, in->lu, (lapack_int)ni, in->ipiv, s,
+                   (lapack_int)ni);
+    const double norm0 = sqrt(m_dot(in, ni, s, s, work));
+    for (int pass = 0; pass < 2; ++pass)
+      for (size_t c = 0; c < cols; ++c) {
+        const double a = m_dot(in, ni, psi + ni * c, s, work);
+        cblas_daxpy((int)ni, -a, psi + ni * c, 1, s, 1);
+      }
+    const double norm = sqrt(m_dot(in, ni, s, s, work));
+    if (!(norm > 1e-9 * norm0))
+      continue;
+    cblas_dscal((int)ni, 1.0 / norm, s, 1);
+    cols++;
+  }
+  return cols;
+}
+
+/* Xr = T^T X T (nr x nr) with W an n x nr work array. */
+static void project_matrix(const double *X, const double *T, size_t n, size_t nr, double *W, double *Xr) {
+  cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)n, (int)nr, (int)n, 1.0, X, (int)n, T, (int)n,
+              0.0, W, (int)n);
+  cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, (int)nr, (int)nr, (int)n, 1.0, T, (int)n, W, (int)n,
+              0.0, Xr, (int)nr);
+}
+
+void gr_reduced_free(gr_reduced_t *r) {
+  if (!r)
+    return;
+  gr_model_free(&r->model);
+  free(r->boundary);
+  free(r->reduced_index);
+  free(r->T);
+  free(r->P);
+  free(r);
+}
+
+/* Fills T, P, the projected matrices and the remapped force elements for k fixed-interface modes. */
+static gr_status assemble_reduced(const gr_model_t *m, const partition_t *p, const interior_t *in, size_t k,
+                                  gr_reduced_t **out, gr_error_t *err) {
+  const size_t n = p->n, nb = p->nb, ni = p->ni;
+  double *psi = malloc(ni * (k + 2) * sizeof(double)), *work = malloc((ni + 1) * sizeof(double));
+  gr_reduced_t *r = calloc(1, sizeof *r);
+  if (!psi || !work || !r) {
+    free(psi);
+    free(work);
+    free(r);
+    return gr_error_add(err, GR_E_NOMEM, "reduce: out of memory");
+  }
+  const size_t n_psi = interior_basis(m, p, in, k, psi, work);
+  const size_t nr = nb + n_psi;
+  r->n_full = n;
+  r->n_boundary = nb;
+  r->n_modes = k;
+  r->n_static = n_psi - k;
+  r->boundary = malloc(nb * sizeof *r->boundary);
+  r->reduced_index = malloc(n * sizeof *r->reduced_index);
+  r->T = calloc(n * nr, sizeof *r->T);
+  r->P = calloc(nr * n, sizeof *r->P);
+  double *W = malloc(n * nr * sizeof *W), *MP = malloc(n_psi * ni * sizeof *MP);
+  gr_model_t *rm = &r->model;
+  rm->n_dof = nr;
+  double **mats[6] = {&rm->M, &rm->K, &rm->C, &rm->G, &rm->K_struct, &rm->C_struct};
+  bool ok = r->boundary && r->reduced_index && r->T && r->P && W && (MP || n_psi == 0);
+  for (int i = 0; i < 6 && ok; ++i)
+    ok = (*mats[i] = malloc(nr * nr * sizeof(double))) != NULL;
+  rm->f_gravity = calloc(nr, sizeof(double));
+  rm->f_torque = calloc(nr, sizeof(double));
+  if (m->n_meshes)
+    rm->meshes = malloc(m->n_meshes * sizeof *rm->meshes);
+  if (m->n_bearings)
+    rm->bearings = malloc(m->n_bearings * sizeof *rm->bearings);
+  if (m->n_unbalance)
+    rm->unbalance = malloc(m->n_unbalance * sizeof *rm->unbalance);
+  ok = ok && rm->f_gravity && rm->f_torque && (!m->n_meshes || rm->meshes) &&
+       (!m->n_bearings || rm->bearings) && (!m->n_unbalance || rm->unbalance);
+  if (!ok) {
+    free(psi);
+    free(work);
+    free(W);
+    free(MP);
+    gr_reduced_free(r);
+    return gr_error_add(err, GR_E_NOMEM, "reduce: out of memory");
+  }
+  memcpy(r->boundary, p->bnd, nb * sizeof *r->boundary);
+  memcpy(r->reduced_index, p->map, n * sizeof *r->reduced_index);
+  /* T = [[I, 0], [Phi_ib, Psi]] in the full DOF order. */
+  for (size_t c = 0; c < nb; ++c) {
+    r->T[p->bnd[c] + n * c] = 1.0;
+    for (size_t i = 0; i < ni; ++i)
+      r->T[p->inr[i] + n * c] = in->phi_ib[i + ni * c];
+  }
+  for (size_t j = 0; j < n_psi; ++j)
+    for (size_t i = 0; i < ni; ++i)
+      r->T[p->inr[i] + n * (nb + j)] = psi[i + ni * j];
+  /* P: q_b = x_b, eta = Psi^T M_ii (x_i - Phi_ib x_b); exact on the span of T because Psi is
+   * M_ii-orthonormal. */
+  if (n_psi)
+    cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, (int)n_psi, (int)ni, (int)ni, 1.0, psi, (int)ni,
+                in->Mii, (int)ni, 0.0, MP, (int)n_psi);
+  for (size_t c = 0; c < nb; ++c)
+    r->P[c + nr * p->bnd[c]] = 1.0;
+  for (size_t i = 0; i < ni; ++i)
+    for (size_t j = 0; j < n_psi; ++j)
+      r->P[nb + j + nr * p->inr[i]] = MP[j + n_psi * i];
+  for (size_t c = 0; c < nb; ++c)
+    for (size_t j = 0; j < n_psi; ++j)
+      r->P[nb + j + nr * p->bnd[c]] = -cblas_ddot((int)ni, MP + j, (int)n_psi, in->phi_ib + ni * c, 1);
+  const double *full[6] = {m->M, m->K, m->C, m->G, m->K_struct, m->C_struct};
+  for (int i = 0; i < 6; ++i)
+    project_matrix(full[i], r->T, n, nr, W, *mats[i]);
+  if (m->f_gravity)
+    cblas_dgemv(CblasColMajor, CblasTrans, (int)n, (int)nr, 1.0, r->T, (int)n, m->f_gravity, 1, 0.0,
+                rm->f_gravity, 1);
+  if (m->f_torque)
+    cblas_dgemv(CblasColMajor, CblasTrans, (int)n, (int)nr, 1.0, r->T, (int)n, m->f_torque, 1, 0.0,
+                rm->f_torque, 1);
+  rm->n_meshes = m->n_meshes;
+  for (size_t l = 0; l < m->n_meshes; ++l) {
+    rm->meshes[l] = m->meshes[l];
+    for (int a = 0; a < 12; ++a)
+      rm->meshes[l].dof[a] = p->map[m->meshes[l].dof[a]];
+  }
+  rm->n_bearings = m->n_bearings;
+  for (size_t l = 0; l < m->n_bearings; ++l) {
+    rm->bearings[l] = m->bearings[l];
+    rm->bearings[l].dof_x = p->map[m->bearings[l].dof_x];
+    rm->bearings[l].dof_y = p->map[m->bearings[l].dof_y];
+  }
+  rm->n_unbalance = m->n_unbalance;
+  for (size_t l = 0; l < m->n_unbalance; ++l) {
+    rm->unbalance[l] = m->unbalance[l];
+    rm->unbalance[l].node = p->node_red[m->unbalance[l].node];
+  }
+  free(psi);
+  free(work);
+  free(W);
+  free(MP);
+  *out = r;
+  return GR_OK;
+}
+
+/* Undamped frequencies (Hz, ascending, n entries) of M x'' + W G x' + K x = 0 from the eigenvalues
+ * of its first-order form; each +-i omega pair gives one frequency. */
+static gr_status frequencies(const double *M, const double *K, const double *G, double speed, size_t n,
+                             double *f, gr_error_t *err) {
+  const size_t m = 2 * n;
+  double *A = calloc(m * m, sizeof *A), *B = malloc(2 * n * n * sizeof *B), *L = malloc(n * n * sizeof *L);
+  double *wr = malloc(m * sizeof *wr), *wi = malloc(m * sizeof *wi);
+  gr_status st = GR_OK;
+  if (!A || !B || !L || !wr || !wi) {
+    st = gr_error_add(err, GR_E_NOMEM, "reduce: out of memory");
+    goto done;
+  }
+  memcpy(L, M, n * n * sizeof *L);
+  memcpy(B, K, n * n * sizeof *B);
+  memcpy(B + n * n, G, n * n * sizeof *B);
+  lapack_int info = LAPACKE_dpotrf(LAPACK_COL_MAJOR, 'L', (lapack_int)n, L, (lapack_int)n);
+  if (info == 0)
+    info = LAPACKE_dpotrs(LAPACK_COL_MAJOR, 'L', (lapack_int)n, (lapack_int)(2 * n), L, (lapack_int)n, B,
+                          (lapack_int)n);
+  if (info != 0) {
+    st = gr_error_add(err, GR_E_NUMERIC, "reduce: mass matrix not positive definite (info %d)", (int)info);
+    goto done;
+  }
+  for (size_t j = 0; j < n; ++j) {
+    A[j + m * (n + j)] = 1.0;
+    for (size_t i = 0; i < n; ++i) {
+      A[n + i + m * j] = -B[i + n * j];
+      A[n + i + m * (n + j)] = -speed * B[n * n + i + n * j];
+    }
+  }
+  info = LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'N', (lapack_int)m, A, (lapack_int)m, wr, wi, NULL, 1, NULL, 1);
+  if (info != 0) {
+    st = gr_error_add(err, GR_E_NUMERIC, "reduce: eigenvalues did not converge (dgeev info %d)", (int)info);
+    goto done;
+  }
+  for (size_t i = 0; i < m; ++i)
+    wr[i] = hypot(wr[i], wi[i]);
+  /* Insertion sort: n is at most a few hundred and this runs once per model. */
+  for (size_t i = 1; i < m; ++i) {
+    const double v = wr[i];
+    size_t j = i;
+    for (; j > 0 && wr[j - 1] > v; --j)
+      wr[j] = wr[j - 1];
+    wr[j] = v;
+  }
+  for (size_t j = 0; j < n; ++j)
+    f[j] = 0.5 * (wr[2 * j] + wr[2 * j + 1]) / (2 * GR_PI);
+done:
+  free(A);
+  free(B);
+  free(L);
+  free(wr);
+  free(wi);
+  return st;
+}
+
+/* Compares the reduced model's frequencies with the full ones below f_limit (in rank order: a
+ * Ritz approximation overestimates each frequency, so the ranks pair up). */
+static gr_status check_reduced(gr_reduced_t *r, const double *f_full, size_t n_full, double speed,
+                               double f_limit, gr_error_t *err) {
+  const size_t nr = r->model.n_dof;
+  double *f_red = malloc(nr * sizeof *f_red);
+  if (!f_red)
+    return gr_error_add(err, GR_E_NOMEM, "reduce: out of memory");
+  gr_status st = frequencies(r->model.M, r->model.K, r->model.G, speed, nr, f_red, err);
+  if (st != GR_OK) {
+    free(f_red);
+    return st;
+  }
+  r->n_checked = 0;
+  r->max_error = 0;
+  r->max_error_at = 0;
+  for (size_t j = 0; j < n_full && f_full[j] <= f_limit; ++j) {
+    double e;
+    if (j >= nr)
+      e = INFINITY;
+    else if (f_full[j] < RIGID_HZ)
+      e = f_red[j] < RIGID_HZ ? 0 : INFINITY;
+    else
+      e = fabs(f_red[j] - f_full[j]) / f_full[j];
+    r->n_checked++;
+    if (e > r->max_error || r->n_checked == 1) {
+      r->max_error = e;
+      r->max_error_at = f_full[j];
+    }
+  }
+  r->f_highest = f_red[nr - 1];
+  free(f_red);
+  return GR_OK;
+}
+
+double gr_reduce_forcing_limit(const gr_model_t *model, double speed) {
+  double f = 0;
+  for (size_t k = 0; k < model->n_meshes; ++k)
+    f = fmax(f, model->meshes[k].order * speed / (2 * GR_PI));
+  for (size_t k = 0; k < model->n_bearings; ++k)
+    f = fmax(f, gr_bearing_vc_frequency(&model->bearings[k], speed));
+  for (size_t s = 0; s < model->n_shafts; ++s)
+    f = fmax(f, fabs(model->spin_ratio[s]) * speed / (2 * GR_PI));
+  if (model->n_shafts == 0)
+    f = fmax(f, speed / (2 * GR_PI));
+  return FORCING_MULT * f;
+}
+
+gr_status gr_model_reduce(const gr_model_t *model, const gr_reduce_options_t *opt, gr_reduced_t **out,
+                          gr_error_t *err) {
+  *out = NULL;
+  const double tol = opt->tolerance > 0 ? opt->tolerance : DEFAULT_TOL;
+  if (!(opt->speed >= 0) || !isfinite(opt->speed))
+    return gr_error_add(err, GR_E_INPUT, "reduce: check speed %g rad/s must be finite and >= 0", opt->speed);
+  const double f_limit = opt->f_limit > 0 ? opt->f_limit : gr_reduce_forcing_limit(model, opt->speed);
+  partition_t p;
+  gr_status st = partition_build(model, &p, err);
+  if (st != GR_OK)
+    return st;
+  interior_t in;
+  double *f_full = NULL;
+  if (p.ni == 0) {
+    partition_free(&p);
+    return gr_error_add(err, GR_E_INPUT, "reduce: every DOF is a boundary DOF; nothing to reduce");
+  }
+  if ((st = interior_build(model, &p, &in, err)) != GR_OK) {
+    partition_free(&p);
+    return st;
+  }
+  if (opt->modes < 0 || (size_t)opt->modes > p.ni) {
+    st = gr_error_add(err, GR_E_INPUT,
+                      "reduce: %d modes asked for; the interior has %zu DOF (0 .. %zu, or auto)", opt->modes,
+                      p.ni, p.ni);
+    goto done;
+  }
+  f_full = malloc(p.n * sizeof *f_full);
+  if (!f_full) {
+    st = gr_error_add(err, GR_E_NOMEM, "reduce: out of memory");
+    goto done;
+  }
+  if ((st = frequencies(model->M, model->K, model->G, opt->speed, p.n, f_full, err)) != GR_OK)
+    goto done;
+  /* auto starts from the fixed-interface modes below f_limit and adds one at a time until the
+   * check passes (with every mode kept the basis is complete): each extra mode raises the highest
+   * frequency of the reduced model, which is what limits an explicit step. */
+  size_t k = (size_t)opt->modes;
+  if (opt->modes == 0) {
+    k = 0;
+    while (k < p.ni && sqrt(fmax(in.w2[k], 0)) / (2 * GR_PI) <= f_limit)
+      ++k;
+  }
+  for (;;) {
+    gr_reduced_t *r = NULL;
+    if ((st = assemble_reduced(model, &p, &in, k, &r, err)) != GR_OK)
+      goto done;
+    if ((st = check_reduced(r, f_full, p.n, opt->speed, f_limit, err)) != GR_OK) {
+      gr_reduced_free(r);
+      goto done;
+    }
+    r->speed = opt->speed;
+    r->f_limit = f_limit;
+    r->tolerance = tol;
+    r->auto_modes = opt->modes == 0;
+    if (r->max_error <= tol) {
+      *out = r;
+      goto done;
+    }
+    if (opt->modes != 0 || k == p.ni) {
+      st = gr_error_add(
+          err, GR_E_INPUT,
+          "reduce: with %zu fixed-interface modes the reduced model's frequencies differ from the "
+          "full model's by up to %.3g %% (at %.1f Hz) below %.0f Hz, more than the %.3g %% allowed; "
+          "keep more modes (solver.reduction: auto, or a number up to %zu) or none",
+          k, 100 * r->max_error, r->max_error_at, f_limit, 100 * tol, p.ni);
+      gr_reduced_free(r);
+      goto done;
+    }
+    gr_reduced_free(r);
+    ++k;
+  }
+done:
+  free(f_full);
+  interior_free(&in);
+  partition_free(&p);
+  return st;
+}
+
+double gr_reduce_check_speed(const gr_system_t *sys) {
+  double w = fmax(sys->operating.speed, sys->operating.speed_max);
+  const gr_analyses_t *a = &sys->analyses;
+  for (size_t s = 0; s < a->n_sweeps; ++s) {
+    const gr_sweep_spec_t *sw = &a->sweeps[s];
+    if (strcmp(sw->param, "speed") != 0)
+      continue;
+    w = fmax(w, fmax(sw->from, sw->to));
+    for (size_t v = 0; v < sw->n_values; ++v)
+      w = fmax(w, sw->values[v]);
+  }
+  for (size_t s = 0; s < a->n_snapshots; ++s)
+    w = fmax(w, a->snapshots[s]);
+  return w;
+}
+
+gr_status gr_model_reduce_study(const gr_system_t *sys, gr_model_t *model, gr_error_t *err) {
+  gr_reduced_free(model->reduced);
+  model->reduced = NULL;
+  const int want = sys->solver.reduction;
+  if (want == GR_REDUCTION_NONE)
+    return GR_OK;
+  const gr_reduce_options_t opt = {.modes = want == GR_REDUCTION_AUTO ? 0 : want,
+                                   .speed = gr_reduce_check_speed(sys)};
+  gr_error_t local;
+  gr_error_init(&local);
+  gr_status st = gr_model_reduce(model, &opt, &model->reduced, want == GR_REDUCTION_AUTO ? &local : err);
+  /* auto keeps the full model where the structure gives no reduced one (a part held by neither a
+   * bearing nor a gear): the bound itself can always be met, by keeping every mode. */
+  if (st != GR_OK && want == GR_REDUCTION_AUTO && st != GR_E_NOMEM)
+    return GR_OK;
+  if (st != GR_OK)
+    return gr_error_add(err, st, "solver.reduction: no reduced model");
+  return GR_OK;
+}
+
+void gr_reduced_expand(const gr_reduced_t *r, const double *q, double *x) {
+  cblas_dgemv(CblasColMajor, CblasNoTrans, (int)r->n_full, (int)r->model.n_dof, 1.0, r->T, (int)r->n_full, q,
+              1, 0.0, x, 1);
+}
+
+void gr_reduced_project(const gr_reduced_t *r, const double *x, double *q) {
+  cblas_dgemv(CblasColMajor, CblasNoTrans, (int)r->model.n_dof, (int)r->n_full, 1.0, r->P,
+              (int)r->model.n_dof, x, 1, 0.0, q, 1);
+}
+
+double gr_reduced_value(const gr_reduced_t *r, size_t dof, const double *q) {
+  if (r->reduced_index[dof] != NONE)
+    return q[r->reduced_index[dof]];
+  return cblas_ddot((int)r->model.n_dof, r->T + dof, (int)r->n_full, q, 1);
+}
+
+void gr_reduced_summary(const gr_reduced_t *r, char *buf, size_t len) {
+  if (!r) {
+    snprintf(buf, len, "full model (no reduction)");
+    return;
+  }
+  snprintf(buf, len,
+           "reduced model: %zu coordinates (%zu boundary DOF, kept %zu modes, %zu static), max error %.3f %% "
+           "below %.0f Hz (%zu frequencies at %.0f rpm)",
+           r->model.n_dof, r->n_boundary, r->n_modes, r->n_static, 100 * r->max_error, r->f_limit,
+           r->n_checked, r->speed * 60 / (2 * GR_PI));
+}
