@@ -30,6 +30,8 @@ gr_require(GR_AVFORMAT libavformat libavformat-dev)
 gr_require(GR_AVUTIL libavutil libavutil-dev)
 gr_require(GR_SWSCALE libswscale libswscale-dev)
 gr_require(GR_NETTLE nettle nettle-dev)
+# Sweeps across MPI ranks (src/study/distribute.c); MPI is initialised only under mpirun.
+gr_require(GR_MPI ompi-c libopenmpi-dev)
 if(GR_BUILD_TESTS)
   gr_require(GR_CMOCKA cmocka libcmocka-dev)
 endif()

@@ -8,6 +8,7 @@
 
 #include "gearrotor/core.h"
 
+#include <signal.h>
 #include <stdbool.h>
 #include <stddef.h>
 
@@ -23,12 +24,16 @@ typedef struct {
   int jobs;                  /* threads over each sweep's chunks (0 or 1: one) */
   const char *version;       /* for provenance */
   const char *commit;        /* the source commit, for provenance (NULL: unknown) */
+  struct gr_dist *dist;      /* MPI ranks sharing the sweep chunks (sweep.h; NULL: this process alone) */
+  bool resume;               /* reuse the chunks journalled in OUT/.<study>.journal by an unfinished run */
+  const volatile sig_atomic_t *interrupt; /* nonzero: stop at the next sweep point, journal kept */
 } gr_run_options_t;
 
 typedef struct {
   char study_dir[1100]; /* the report folder written */
   size_t n_criteria, n_failed;
-  bool passed; /* every criterion passed (exit status 0, else 1) */
+  bool passed;            /* every criterion passed (exit status 0, else 1) */
+  size_t n_failed_points; /* sweep points that failed numerically (exit status 3) */
   double wall_seconds;
 } gr_run_result_t;
 

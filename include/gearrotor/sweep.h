@@ -18,6 +18,7 @@
 #include "gearrotor/simulate.h"
 #include "gearrotor/system.h"
 
+#include <signal.h>
 #include <stdbool.h>
 #include <stddef.h>
 
@@ -43,6 +44,13 @@ typedef struct {
   void *user;
 } gr_sweep_builder_t;
 
+/* The MPI ranks of one program (distribute.c); NULL or one rank: this process alone. */
+typedef struct gr_dist gr_dist_t;
+
+/* Where a sweep's system and model come from (a study file and the overrides applied to it, and for
+ * a study key the key): what another process needs to rebuild them, and what a journal is keyed by. */
+struct gr_sweep_param;
+
 typedef struct {
   double from, to, step; /* the swept value: driver speed in rad/s without a builder, else the builder's
                             unit; from <= to, step > 0 (the direction sets the order) */
@@ -66,6 +74,12 @@ typedef struct {
   size_t waterfall_bins;   /* spectrum bins kept per point for the waterfall (0: 256) */
   double waterfall_orders; /* the waterfall spans 0 .. this many driver orders (0: 2.5 x the highest
                               mesh order, or 10 without a mesh) */
+  /* Scheduling and durability; none of it changes a number of the result. */
+  const struct gr_sweep_param *origin; /* NULL: sys and model exist only here (no MPI, no journal) */
+  gr_dist_t *dist;                     /* with origin: chunk j runs on rank j mod size */
+  const char *journal; /* with origin: folder where each finished chunk is kept durably (NULL: none) */
+  bool resume;         /* reuse the journal's chunks of this very sweep (same study text and request) */
+  const volatile sig_atomic_t *interrupt; /* nonzero: stop after the points in flight (GR_E_IO) */
 } gr_sweep_request_t;
 
 /* A request from the study's solver and simulate sections, sweeping from..to with step. */
@@ -106,6 +120,7 @@ typedef struct {
   char rate_unit[8];         /* of the probe's derivative, "" if it has none */
   double strobe_period_revs; /* driver revolutions between stroboscopic samples at the first point */
   size_t waterfall_bins;
+  size_t n_chunks, resumed_chunks; /* chunks of the sweep, and those this process read from the journal */
 } gr_sweep_t;
 
 /* Driver revolutions of the least common period of the periodic forcing: 1 when only the driver
@@ -145,9 +160,12 @@ void gr_sweep_free(gr_sweep_t *sweep);
  * file (config.h), and the system and model are built from it. Keys separated by commas all take the
  * value ("gears.pinion.helix_angle,gears.wheel.helix_angle"). unit is the text written after the
  * number ("um", "deg"; "" = SI). */
-typedef struct {
+/* Removes a journal folder (gr_sweep_request_t.journal) with the chunk files in it. */
+void gr_sweep_journal_remove(const char *dir);
+
+typedef struct gr_sweep_param {
   char study_path[GR_PATH_MAX];
-  char key[256];
+  char key[256]; /* "" with origin of a speed sweep: only the fixed overrides apply */
   char unit[32];
   const gr_config_override_t *fixed; /* applied first, at every point (e.g. a variant's settings) */
   size_t n_fixed;
@@ -159,6 +177,23 @@ gr_status gr_sweep_param_build(void *param, double value, gr_system_t *sys, gr_m
 /* ---------------------------------------------------------------------------------------------------
  * Band tables (the paper's Table 3) and comparisons of two sweeps (its Tables 4 and 5)
  * ------------------------------------------------------------------------------------------------- */
+
+/* ---------------------------------------------------------------------------------------------------
+ * MPI (OpenMPI): rank 0 runs the program, the other ranks serve the sweeps it distributes
+ * ------------------------------------------------------------------------------------------------- */
+
+/* Joins the MPI job when the process was launched by mpirun (OMPI_COMM_WORLD_SIZE set); otherwise
+ * sets *out NULL and never touches MPI. */
+gr_status gr_dist_start(gr_dist_t **out, gr_error_t *err);
+int gr_dist_rank(const gr_dist_t *dist); /* 0 for NULL */
+int gr_dist_size(const gr_dist_t *dist); /* 1 for NULL */
+/* Ranks sharing this machine (OMPI_COMM_WORLD_LOCAL_SIZE), so threads per rank can split the cores. */
+int gr_dist_local_size(const gr_dist_t *dist);
+/* Ranks > 0: runs the chunks rank 0 sends until it finishes; returns rank 0's exit status. */
+int gr_dist_serve(gr_dist_t *dist);
+/* Rank 0: releases the serving ranks with the exit status. Every rank: leaves MPI and frees dist.
+ * Returns the status to exit with (the same on every rank). NULL: returns status. */
+int gr_dist_finish(gr_dist_t *dist, int status);
 
 typedef struct {
   double from, to;      /* swept values of the first and last point of the band */

@@ -4,13 +4,16 @@
 #include "gearrotor/report.h"
 #include "gearrotor/study_run.h"
 
+#include "gearrotor/sweep.h"
+
 #include <jansson.h>
 #include <math.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 
 const char gr_cli_run_help[] =
-    "Usage: gearrotor run [STUDY.yaml ...] [-o OUTDIR] [--junit FILE] [--jobs N] [--quiet]\n"
+    "Usage: gearrotor run [STUDY.yaml ...] [-o OUTDIR] [--junit FILE] [--jobs N] [--resume] [--quiet]\n"
     "\n"
     "Runs a study. With no file it runs the default study shipped with gearrotor, a one-minute design\n"
     "review of the seed paper's system (examples/quick-review.yaml; override with\n"
@@ -19,15 +22,23 @@ const char gr_cli_run_help[] =
     "With -o OUTDIR it runs what the study's analyses section asks for (modes and mode videos, Campbell\n"
     "diagram, sweeps, snapshots), its variants and its criteria, and writes the design-review report\n"
     "OUTDIR/<study>/index.html with summary.json, data/, fig/ and video/ (docs/summary-schema.md).\n"
-    "The folder appears complete or not at all. Exit status 1 when a criterion fails. Several studies\n"
-    "each get their folder, and OUTDIR/index.html lists their verdicts.\n"
+    "The folder appears complete or not at all. Exit status 1 when a criterion fails, 3 when a sweep\n"
+    "point failed numerically (it is reported with its value, time and the solver's message, marked\n"
+    "'failed' in the tables, and the sweep goes on). Several studies each get their folder, and\n"
+    "OUTDIR/index.html lists their verdicts.\n"
+    "Each finished sweep chunk is kept in OUTDIR/.<study>.journal until the report is in place; after\n"
+    "a crash or Ctrl-C (exit status 130, no report written) --resume computes only the rest, with the\n"
+    "same result. Under mpirun (mpirun -np N gearrotor run ...) the ranks share the sweep chunks and\n"
+    "rank 0 writes the report; the data files do not change.\n"
     "Without -o it prints the model summary (mesh stiffness and damping as derived, bearing laws and\n"
     "frequencies), the modes at the operating speed and the equivalent shaft stiffness.\n"
     "\n"
     "Options:\n"
     "  -o, --out OUTDIR   write the report folder under OUTDIR\n"
     "  --junit FILE       also write the criteria as JUnit XML test cases (for CI systems)\n"
-    "  --jobs N           threads over each sweep's chunks (default: the cores; results do not change)\n"
+    "  --jobs N           threads over each sweep's chunks (default: the cores, shared among the MPI\n"
+    "                     ranks of a machine; results do not change)\n"
+    "  --resume           reuse the journalled chunks of an interrupted run of the same study\n"
     "  --quiet            no progress lines\n";
 
 void gr_cli_print_modes(FILE *out, const gr_system_t *sys, const gr_model_t *model, const gr_modes_t *modes,
@@ -105,10 +116,29 @@ static void print_nonlinear_elements(const gr_system_t *sys, const gr_model_t *m
 #define GR_GIT_COMMIT "unknown"
 #endif
 
+/* Set by SIGINT/SIGTERM; the sweeps stop at their next point and the run removes its half report.
+ * (A signal handler can reach nothing else, hence file scope.) */
+static volatile sig_atomic_t interrupted;
+
+static void on_signal(int sig) {
+  (void)sig;
+  interrupted = 1;
+}
+
+static void catch_interrupts(void) {
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sa.sa_flags = SA_RESETHAND; /* a second Ctrl-C stops at once, also outside the sweeps */
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+}
+
 /* Runs each study into OUT/<study>; with several, OUT/index.html lists their verdicts. The exit status
- * is the worst: 1 when a criterion of any study failed. */
+ * is the worst: 3 when a sweep point failed, else 1 when a criterion of any study failed. */
 static int run_reports(const char *const *files, size_t n_files, const char *out, const char *junit,
-                       bool quiet, long jobs) {
+                       bool quiet, long jobs, bool resume, gr_dist_t *dist) {
   const char *env = getenv("GEARROTOR_TEMPLATES");
   const char *templates = env && *env ? env : GR_SOURCE_DIR "/templates";
   const gr_run_options_t opt = {.out_root = out,
@@ -117,7 +147,11 @@ static int run_reports(const char *const *files, size_t n_files, const char *out
                                 .quiet = quiet,
                                 .jobs = jobs > 0 ? (int)jobs : gr_cli_default_jobs(),
                                 .version = GR_VERSION,
-                                .commit = GR_GIT_COMMIT};
+                                .commit = GR_GIT_COMMIT,
+                                .dist = dist,
+                                .resume = resume,
+                                .interrupt = &interrupted};
+  catch_interrupts();
   json_t *runs = json_object(), *studies = json_array();
   int rc = 0;
   size_t passed = 0;
@@ -128,16 +162,25 @@ static int run_reports(const char *const *files, size_t n_files, const char *out
     const gr_status st = gr_study_run(files[i], &opt, &res, &err);
     if (st != GR_OK) {
       gr_cli_report(&err);
+      if (interrupted)
+        fprintf(stderr, "gearrotor run: interrupted; no report written, the finished sweep chunks are kept "
+                        "(run again with --resume)\n");
       json_decref(runs);
       json_decref(studies);
-      return gr_status_exit_code(st);
+      return interrupted ? 130 : gr_status_exit_code(st);
     }
     printf("%s/index.html\n", res.study_dir);
     if (!quiet)
       fprintf(stderr, "run: %zu of %zu criteria passed, %.1f s\n", res.n_criteria - res.n_failed,
               res.n_criteria, res.wall_seconds);
-    if (!res.passed)
+    if (res.n_failed_points) {
+      fprintf(stderr,
+              "gearrotor run: %zu sweep point(s) failed numerically; see summary.json failed_points\n",
+              res.n_failed_points);
+      rc = 3;
+    } else if (!res.passed && rc == 0) {
       rc = 1;
+    }
     passed += res.passed;
     json_t *o = json_object();
     const char *slash = strrchr(res.study_dir, '/');
@@ -167,11 +210,11 @@ static int run_reports(const char *const *files, size_t n_files, const char *out
   return rc;
 }
 
-int gr_cli_run(int argc, char **argv) {
+static int run_command(int argc, char **argv, gr_dist_t *dist) {
   const char *file = NULL, *out = NULL, *junit = NULL;
   const char *files[64];
   size_t n_files = 0;
-  bool quiet = false;
+  bool quiet = false, resume = false;
   long jobs = 0;
   for (int i = 1; i < argc; ++i) {
     if (gr_cli_is_help(argv[i])) {
@@ -179,6 +222,8 @@ int gr_cli_run(int argc, char **argv) {
       return 0;
     } else if (!strcmp(argv[i], "--quiet")) {
       quiet = true;
+    } else if (!strcmp(argv[i], "--resume")) {
+      resume = true;
     } else if (!strcmp(argv[i], "--jobs")) {
       if (i + 1 >= argc)
         return gr_cli_usage_error("run", "--jobs needs a value");
@@ -209,10 +254,16 @@ int gr_cli_run(int argc, char **argv) {
   if (junit && !out)
     return gr_cli_usage_error("run",
                               "--junit needs -o OUTDIR (the criteria are evaluated by the report run)");
+  if (resume && !out)
+    return gr_cli_usage_error("run", "--resume needs -o OUTDIR (the journal is kept there)");
   if (out) {
     if (!n_files)
       files[n_files++] = file;
-    return run_reports(files, n_files, out, junit, quiet, jobs);
+    if (jobs <= 0 && dist) {
+      jobs = gr_cli_default_jobs() / gr_dist_local_size(dist);
+      jobs = jobs > 0 ? jobs : 1;
+    }
+    return run_reports(files, n_files, out, junit, quiet, jobs, resume, dist);
   }
   gr_system_t sys;
   gr_model_t model;
@@ -242,4 +293,18 @@ int gr_cli_run(int argc, char **argv) {
   gr_model_free(&model);
   gr_system_free(&sys);
   return rc;
+}
+
+/* Under mpirun every rank but 0 serves the sweeps of rank 0's run; all exit with rank 0's status. */
+int gr_cli_run(int argc, char **argv) {
+  gr_dist_t *dist = NULL;
+  gr_error_t err;
+  gr_error_init(&err);
+  if (gr_dist_start(&dist, &err) != GR_OK) {
+    gr_cli_report(&err);
+    return gr_status_exit_code(err.status);
+  }
+  if (gr_dist_rank(dist) > 0)
+    return gr_dist_finish(dist, gr_dist_serve(dist));
+  return gr_dist_finish(dist, run_command(argc, argv, dist));
 }

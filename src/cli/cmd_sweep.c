@@ -5,6 +5,7 @@
 #include <errno.h>
 #include <jansson.h>
 #include <math.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -16,7 +17,7 @@ const char gr_cli_sweep_help[] =
     "                       [--probe NAME] [--revs N] [--transient-revs N] [--section KIND] [--section-revs "
     "N]\n"
     "                       [--lyapunov REVS] [--lyapunov-step S] [--solver NAME] [--dt S] [--chunk N]\n"
-    "                       [--jobs N]\n"
+    "                       [--jobs N] [--resume]\n"
     "                       [--out DIR] [--json]\n"
     "\n"
     "Sweep of the nonlinear time response over one study parameter: bifurcation-diagram data and the\n"
@@ -50,6 +51,7 @@ const char gr_cli_sweep_help[] =
     "  --lyapunov-step S       RK4 step of the tangent run (default 5e-6 s; below the stability limit)\n"
     "  --solver NAME, --dt S   integrator and its fixed step (default: the study's solver section)\n"
     "  --jobs N                threads over the chunks (default: the cores); the numbers do not change\n"
+    "  --resume                with --out: reuse the chunks journalled in DIR.journal by a killed run\n"
     "  --out DIR               write DIR/points.csv (one row per point), strobe.csv (the Poincare\n"
     "                          samples: the bifurcation diagram), waterfall.csv (spectrum against the\n"
     "                          parameter), bands.csv and bands.md (the band table); with --versus also\n"
@@ -70,7 +72,7 @@ typedef struct {
   const char *file, *out, *param, *probe, *versus;
   const char *from_text, *to_text, *step_text;
   double revs, transient, dt, lyapunov_revs, lyapunov_step, section_revs;
-  bool have_revs, have_transient, have_dt, have_solver, json;
+  bool have_revs, have_transient, have_dt, have_solver, json, resume;
   int direction; /* 0 up, 1 down, 2 both */
   long chunk, jobs;
   gr_solver_kind solver;
@@ -115,6 +117,10 @@ static int parse(int argc, char **argv, sweep_args_t *a) {
     }
     if (!strcmp(arg, "--json")) {
       a->json = true;
+      continue;
+    }
+    if (!strcmp(arg, "--resume")) {
+      a->resume = true;
       continue;
     }
     if (arg[0] == '-' && arg[1]) {
@@ -197,6 +203,8 @@ static int parse(int argc, char **argv, sweep_args_t *a) {
     return gr_cli_usage_error("sweep", "--from, --to and --step are required");
   if (a->n_versus_set && !a->versus)
     a->versus = a->file;
+  if (a->resume && !a->out)
+    return gr_cli_usage_error("sweep", "--resume needs --out DIR (the journal is kept beside it)");
   return 0;
 }
 
@@ -461,8 +469,11 @@ static void write_bands(FILE *csv, FILE *md, const result_t *r, size_t s) {
       char st[32], range[64];
       gr_state_text(bands[i].label, bands[i].period, bands[i].failed, st, sizeof st);
       format_range(r->range, bands[i].from, bands[i].to, range, sizeof range);
-      fprintf(md, "| %s | %s | %.3g-%.3g | %s |\n", range, st, shown(sw->unit, bands[i].rms_min),
-              shown(sw->unit, bands[i].rms_max), bands[i].dominant);
+      char rms[64] = "-";
+      if (isfinite(bands[i].rms_min) && isfinite(bands[i].rms_max))
+        snprintf(rms, sizeof rms, "%.3g-%.3g", shown(sw->unit, bands[i].rms_min),
+                 shown(sw->unit, bands[i].rms_max));
+      fprintf(md, "| %s | %s | %s | %s |\n", range, st, rms, bands[i].dominant);
     }
   }
   free(bands);
@@ -719,8 +730,16 @@ static int load_study(const char *file, const gr_config_override_t *set, size_t 
   return 0;
 }
 
+/* Scheduling of the sweeps of one command: MPI ranks, the journal and Ctrl-C. */
+typedef struct {
+  gr_dist_t *dist;
+  char journal[GR_PATH_MAX + 16];
+  const volatile sig_atomic_t *interrupt;
+} sched_t;
+
 static int run_sweeps(const sweep_args_t *a, const range_t *range, const char *file,
-                      const gr_config_override_t *set, size_t n_set, const char *tag, run_t *r) {
+                      const gr_config_override_t *set, size_t n_set, const char *tag, const sched_t *sc,
+                      run_t *r) {
   int rc = load_study(file, set, n_set, r);
   if (rc != 0)
     return rc;
@@ -742,13 +761,19 @@ static int run_sweeps(const sweep_args_t *a, const range_t *range, const char *f
   req.lyapunov_revs = a->lyapunov_revs;
   req.lyapunov_step = a->lyapunov_step;
   gr_sweep_builder_t builder = {gr_sweep_param_build, &r->param};
+  /* The file and its overrides rebuild the sweep on other MPI ranks and key its journal. */
+  snprintf(r->param.study_path, sizeof r->param.study_path, "%s", file);
+  r->param.fixed = set;
+  r->param.n_fixed = n_set;
   if (!range->speed) {
-    snprintf(r->param.study_path, sizeof r->param.study_path, "%s", file);
     snprintf(r->param.key, sizeof r->param.key, "%s", a->param);
     snprintf(r->param.unit, sizeof r->param.unit, "%s", range->unit);
-    r->param.fixed = set;
-    r->param.n_fixed = n_set;
   }
+  req.origin = &r->param;
+  req.dist = sc->dist;
+  req.journal = sc->journal[0] ? sc->journal : NULL;
+  req.resume = a->resume;
+  req.interrupt = sc->interrupt;
   progress_ctx_t pc = {range, a->param, tag};
   gr_error_t err;
   gr_error_init(&err);
@@ -776,7 +801,16 @@ static void run_free(run_t *r) {
   }
 }
 
-int gr_cli_sweep(int argc, char **argv) {
+/* Set by SIGINT/SIGTERM: the sweep stops at its next point, the journal stays, nothing is written.
+ * (A signal handler can reach nothing else, hence file scope.) */
+static volatile sig_atomic_t interrupted;
+
+static void on_signal(int sig) {
+  (void)sig;
+  interrupted = 1;
+}
+
+static int sweep_command(int argc, char **argv, gr_dist_t *dist) {
   sweep_args_t a;
   int rc = parse(argc, argv, &a);
   if (rc != 0)
@@ -786,7 +820,21 @@ int gr_cli_sweep(int argc, char **argv) {
     return rc;
   const char *param = range.speed ? "speed" : a.param;
   run_t ra = {0}, rb = {0};
-  rc = run_sweeps(&a, &range, a.file, a.set, a.n_set, "", &ra);
+  sched_t sc = {.dist = dist, .interrupt = &interrupted};
+  if (a.out)
+    snprintf(sc.journal, sizeof sc.journal, "%s.journal", a.out);
+  if (a.jobs <= 0 && dist) {
+    a.jobs = gr_cli_default_jobs() / gr_dist_local_size(dist);
+    a.jobs = a.jobs > 0 ? a.jobs : 1;
+  }
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sa.sa_flags = SA_RESETHAND; /* a second Ctrl-C stops at once, also outside the sweeps */
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+  rc = run_sweeps(&a, &range, a.file, a.set, a.n_set, "", &sc, &ra);
   if (rc == 0 && a.versus) {
     /* The second study is the first one's file with both sets of changes, unless it is another file. */
     gr_config_override_t all[2 * MAX_SETS];
@@ -796,7 +844,7 @@ int gr_cli_sweep(int argc, char **argv) {
         all[n++] = a.set[i];
     for (size_t i = 0; i < a.n_versus_set; ++i)
       all[n++] = a.versus_set[i];
-    rc = run_sweeps(&a, &range, a.versus, all, n, " (b)", &rb);
+    rc = run_sweeps(&a, &range, a.versus, all, n, " (b)", &sc, &rb);
   }
   result_t res_a = {&range, param, ra.sw, ra.n_sweeps, a.direction, {0}, {0}, 0};
   const result_t res_b = {&range, param, rb.sw, rb.n_sweeps, a.direction, {0}, {0}, 0};
@@ -820,8 +868,13 @@ int gr_cli_sweep(int argc, char **argv) {
              a.n_versus_set > 1 ? ", ..." : "");
   else
     snprintf(name_b, sizeof name_b, "%s", rb.loaded ? rb.sys.name : "B");
-  if (rc == 0 && a.out)
-    rc = write_outputs(a.out, &res_a, a.versus ? &res_b : NULL, name_a, name_b);
+  if (rc == 0 && a.out && (rc = write_outputs(a.out, &res_a, a.versus ? &res_b : NULL, name_a, name_b)) == 0)
+    gr_sweep_journal_remove(sc.journal); /* DIR is complete: the kept chunks have served */
+  if (rc != 0 && interrupted) {
+    fprintf(stderr, "gearrotor sweep: interrupted; nothing written%s\n",
+            sc.journal[0] ? ", the finished chunks are kept (run again with --resume)" : "");
+    rc = 130;
+  }
   if (rc == 0 && a.json) {
     print_json(ra.sys.name, &res_a, a.versus ? &res_b : NULL);
   } else if (rc == 0) {
@@ -841,4 +894,18 @@ int gr_cli_sweep(int argc, char **argv) {
   run_free(&ra);
   run_free(&rb);
   return rc;
+}
+
+/* Under mpirun every rank but 0 serves the sweeps of rank 0; all exit with rank 0's status. */
+int gr_cli_sweep(int argc, char **argv) {
+  gr_dist_t *dist = NULL;
+  gr_error_t err;
+  gr_error_init(&err);
+  if (gr_dist_start(&dist, &err) != GR_OK) {
+    gr_cli_report(&err);
+    return gr_status_exit_code(err.status);
+  }
+  if (gr_dist_rank(dist) > 0)
+    return gr_dist_finish(dist, gr_dist_serve(dist));
+  return gr_dist_finish(dist, sweep_command(argc, argv, dist));
 }

@@ -148,10 +148,13 @@ static gr_status add_text_copies(json_t *v, gr_error_t *err) {
   return st;
 }
 
-/* "LO–HI", or "LO" when both print the same. Nothing when either is not a number. */
+/* "LO–HI", or "LO" when both print the same; "–" when one is null (a band of failed points). Nothing
+ * when the keys are absent. */
 static gr_status add_range(json_t *obj, const char *lo_key, const char *hi_key, const char *out_key,
                            gr_error_t *err) {
   const json_t *lo = json_object_get(obj, lo_key), *hi = json_object_get(obj, hi_key);
+  if (lo && hi && (json_is_null(lo) || json_is_null(hi)) && !json_object_get(obj, out_key))
+    return set_new(obj, out_key, json_string(EN_DASH), err);
   if (!json_is_number(lo) || !json_is_number(hi) || json_object_get(obj, out_key))
     return GR_OK;
   char a[128], b[128], text[300];

@@ -39,7 +39,9 @@
 typedef struct {
   const gr_run_options_t *opt;
   const char *study_path;
-  char dir[1200]; /* the temporary study folder being written */
+  char dir[1200];     /* the temporary study folder being written */
+  char journal[1200]; /* OUT/.<study>.journal: the sweeps' finished chunks, until the report is in place */
+  size_t failed_points;
   gr_system_t sys;
   gr_model_t model;
   json_t *summary;
@@ -450,6 +452,8 @@ static int sweep_progress(void *user, size_t done, size_t total, const gr_sweep_
   if (!isatty(STDERR_FILENO)) {
     say(p->r, "sweep %s %zu/%zu at %.0f rpm: %s", p->name, done, total, pt->speed * RPM,
         pt->status == GR_OK ? lab : "FAILED");
+  if (pt->status != GR_OK)
+    say(p->r, "%ssweep %s: FAILED %s", isatty(STDERR_FILENO) ? "\n" : "", p->name, pt->message);
     return 0;
   }
   const double elapsed = now() - p->started, left = elapsed / (double)done * (double)(total - done);
@@ -494,6 +498,8 @@ static gr_status run_sweep(run_t *r, const gr_system_t *sys, const gr_model_t *m
   double from = spec->from, to = spec->to, step = spec->step;
   if (!speed) {
     char *end;
+  /* The study file and overrides also let other MPI ranks rebuild the sweep and key its journal. */
+  snprintf(param.study_path, sizeof param.study_path, "%s", r->study_path);
     from = strtod(spec->from_text, &end);
     while (*end == ' ')
       ++end;
@@ -542,7 +548,17 @@ static gr_status run_sweep(run_t *r, const gr_system_t *sys, const gr_model_t *m
     req.chunk_size = (size_t)spec->chunk;
   const gr_sweep_builder_t builder = {gr_sweep_param_build, &param};
   progress_t pr = {r, tag, now()};
-  return gr_sweep_run(sys, model, speed ? NULL : &builder, &req, sweep_progress, &pr, out, err);
+  const gr_status st = gr_sweep_run(sys, model, speed ? NULL : &builder, &req, sweep_progress, &pr, out, err);
+  for (size_t k = 0; st == GR_OK && k < out->n_points; ++k)
+    r->failed_points += out->points[k].status != GR_OK;
+  if (st == GR_OK && out->resumed_chunks)
+    say(r, "sweep %s: %zu of %zu chunks from the journal", tag, out->resumed_chunks, out->n_chunks);
+  return st;
+  req.origin = &param;
+  req.dist = r->opt->dist;
+  req.journal = r->journal;
+  req.resume = r->opt->resume;
+  req.interrupt = r->opt->interrupt;
 }
 
 static json_t *bands_json(const gr_sweep_t *sw, bool speed, double *width, double step, gr_error_t *err) {
@@ -574,6 +590,14 @@ static json_t *bands_json(const gr_sweep_t *sw, bool speed, double *width, doubl
 static gr_status write_points_csv(const char *path, const gr_sweep_t *sw, bool speed, gr_error_t *err) {
   char tmp[PATH_BUF + 8];
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
+/* A number of a table, or an empty field where there is none (a failed point, lambda1 not computed). */
+static void csv_number(FILE *f, double v) {
+  if (isfinite(v))
+    fprintf(f, ",%.9g", v);
+  else
+    fputc(',', f);
+}
+
   FILE *f = fopen(tmp, "w");
   if (!f)
     return gr_error_add(err, GR_E_IO, "run: %s: %s", tmp, strerror(errno));
@@ -581,9 +605,13 @@ static gr_status write_points_csv(const char *path, const gr_sweep_t *sw, bool s
           sw->unit, sw->unit, sw->unit);
   for (size_t k = 0; k < sw->n_points; ++k) {
     const gr_sweep_point_t *p = &sw->points[k];
-    fprintf(f, "%.9g,%.6f,%s,%s,%zu,%.9g,%.9g,%.9g,%.9g,%.9g\n", speed ? p->value * RPM : p->value,
-            p->speed * RPM, p->status == GR_OK ? "ok" : "failed", gr_state_label_name(p->label), p->period,
-            p->mean, p->rms, p->peak_to_peak, p->lambda1, p->k01);
+    fprintf(f, "%.9g,%.6f,%s,%s,%zu", speed ? p->value * RPM : p->value, p->speed * RPM,
+            p->status == GR_OK ? "ok" : "failed",
+            p->status == GR_OK ? gr_state_label_name(p->label) : "failed", p->period);
+    const double v[5] = {p->mean, p->rms, p->peak_to_peak, p->lambda1, p->k01};
+    for (int c = 0; c < 5; ++c)
+      csv_number(f, v[c]);
+    fputc('\n', f);
   }
   const bool bad = ferror(f) != 0;
   if (fclose(f) != 0 || bad || rename(tmp, path) != 0) {
@@ -1039,6 +1067,8 @@ gr_status gr_study_run(const char *study_path, const gr_run_options_t *options, 
     /* Say before the first sweep point, not after an hour, that the run will not fit. */
     st = gr_report_check_budget(&r->sys, options->jobs > 0 ? options->jobs : 1, options->out_root, err);
     if (st == GR_OK)
+  json_object_set_new(p, "mpi_ranks", json_integer(gr_dist_size(r->opt->dist)));
+  json_object_set_new(p, "threads", json_integer(r->opt->jobs));
       st = run_all(r, result, err);
   }
   if (st == GR_OK) {
@@ -1071,3 +1101,8 @@ gr_status gr_study_run(const char *study_path, const gr_run_options_t *options, 
   free(r);
   return st;
 }
+    snprintf(r->journal, sizeof r->journal, "%s/.%s.journal", options->out_root, r->sys.name);
+    /* The report is in place: the chunks kept for a resume have served. */
+    if (st == GR_OK)
+      remove_tree(r->journal);
+  result->n_failed_points = r->failed_points;

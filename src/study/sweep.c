@@ -4,9 +4,11 @@
 #include "gearrotor/sweep.h"
 
 #include "gearrotor/gear_lyapunov.h"
+#include "sweep_internal.h"
 
 #include <math.h>
 #include <pthread.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -452,37 +454,64 @@ static void free_built(gr_system_t *sys, gr_model_t *model, bool *built) {
   }
 }
 
-/* What the chunks of one sweep share; each chunk writes only its own points. */
+/* What the chunks of one sweep share; each chunk writes only its own points and its chunks[] entry. */
 typedef struct {
   const gr_system_t *sys;
   const gr_model_t *model;
   const gr_sweep_builder_t *builder;
   const gr_sweep_request_t *req;
   gr_sweep_t *out;
-  size_t n, chunk, bins, n_chunks;
+  gr__layout_t lay;
+  gr__chunk_t *chunks;
+  const char *journal; /* NULL: chunks are not kept */
   gr_sweep_progress_fn progress;
   void *user;
-  pthread_mutex_t lock; /* next_chunk, done, stop, the progress callback */
-  size_t next_chunk, done;
+  pthread_mutex_t lock; /* next_todo, done, stop, the progress callback */
+  size_t *todo;         /* the chunks this process computes, in sweep order */
+  size_t n_todo, next_todo, done;
   bool stop;
-  gr_status *chunk_status; /* per chunk */
-  gr_error_t *chunk_err;   /* per chunk */
-  char unit[8], rate_unit[8];
 } sweep_job_t;
+
+static bool interrupted(const gr_sweep_request_t *req) {
+  return req->interrupt && *req->interrupt;
+}
+
+/* A point that failed names its swept value (the key, for a study-key sweep) before the solver's
+ * report, which names the operating point and the time. */
+static void name_failed_point(const sweep_job_t *job, gr_sweep_point_t *pt) {
+  if (pt->status == GR_OK || !job->builder)
+    return;
+  char head[400];
+  const struct gr_sweep_param *o = job->req->origin;
+  if (o && o->key[0])
+    snprintf(head, sizeof head, "%s = %.9g%s%s: ", o->key, pt->value, o->unit[0] ? " " : "", o->unit);
+  else
+    snprintf(head, sizeof head, "point %.9g: ", pt->value);
+  const size_t h = strlen(head) < sizeof pt->message / 2 ? strlen(head) : sizeof pt->message / 2;
+  memmove(pt->message + h, pt->message, sizeof pt->message - 1 - h);
+  pt->message[sizeof pt->message - 1] = '\0';
+  memcpy(pt->message, head, h);
+}
 
 /* The points of one chunk, in visiting order, with continuation from point to point; the first
  * starts from the static equilibrium. */
 static gr_status run_chunk(sweep_job_t *job, size_t j, gr_error_t *err) {
   const gr_sweep_request_t *req = job->req;
+  const size_t n = job->lay.n;
   gr_system_t point_sys;
   gr_model_t point_model;
   bool built = false;
   point_ctx_t c = {.sys = job->sys, .model = job->model};
   scratch_t s = {0};
   gr_status st = GR_OK;
-  const size_t first = j * job->chunk, last = first + job->chunk < job->n ? first + job->chunk : job->n;
+  gr__chunk_t *info = &job->chunks[j];
+  const size_t first = j * job->lay.chunk, last = first + job->lay.chunk < n ? first + job->lay.chunk : n;
   for (size_t k = first; k < last && st == GR_OK; ++k) {
-    const size_t i = req->direction == GR_SWEEP_UP ? k : job->n - 1 - k;
+    if (interrupted(req)) {
+      st = gr_error_add(err, GR_E_IO, "sweep: interrupted");
+      break;
+    }
+    const size_t i = req->direction == GR_SWEEP_UP ? k : n - 1 - k;
     gr_sweep_point_t *pt = &job->out->points[k];
     pt->value = req->values ? req->values[i] : req->from + req->step * (double)i;
     if (job->builder) {
@@ -509,20 +538,21 @@ static gr_status run_chunk(sweep_job_t *job, size_t j, gr_error_t *err) {
         break;
       }
     }
-    if (k == 0)
-      job->out->strobe_period_revs = gr_forcing_period_revs(c.sys, c.model);
-    st = run_point(&c, req, job->bins, &s, pt, err);
+    if (k == first)
+      info->period_revs = gr_forcing_period_revs(c.sys, c.model);
+    st = run_point(&c, req, job->lay.bins, &s, pt, err);
+    name_failed_point(job, pt);
+    if (st == GR_OK && k == first && c.n_probes) {
+      snprintf(info->unit, sizeof info->unit, "%s", c.probes[0].unit);
+      snprintf(info->rate_unit, sizeof info->rate_unit, "%s", c.n_probes == 2 ? c.probes[1].unit : "");
+    }
     pthread_mutex_lock(&job->lock);
     const size_t done = ++job->done;
     if (st == GR_OK && job->stop)
       st = gr_error_add(err, GR_E_IO, "sweep: stopped");
-    if (st == GR_OK && job->progress && job->progress(job->user, done, job->n, pt)) {
+    if (st == GR_OK && job->progress && job->progress(job->user, done, n, pt)) {
       job->stop = true;
-      st = gr_error_add(err, GR_E_IO, "sweep: stopped after %zu of %zu points", done, job->n);
-    }
-    if (st == GR_OK && k == 0 && c.n_probes) {
-      snprintf(job->unit, sizeof job->unit, "%s", c.probes[0].unit);
-      snprintf(job->rate_unit, sizeof job->rate_unit, "%s", c.n_probes == 2 ? c.probes[1].unit : "");
+      st = gr_error_add(err, GR_E_IO, "sweep: stopped after %zu of %zu points", done, n);
     }
     pthread_mutex_unlock(&job->lock);
   }
@@ -533,17 +563,24 @@ static gr_status run_chunk(sweep_job_t *job, size_t j, gr_error_t *err) {
   return st;
 }
 
-/* A worker takes the next chunk until none is left; which worker runs a chunk changes nothing in it. */
+/* A worker takes the next chunk until none is left; which worker runs a chunk changes nothing in it.
+ * A finished chunk goes to the journal before the next one starts. */
 static void *sweep_worker(void *arg) {
   sweep_job_t *job = arg;
   for (;;) {
     pthread_mutex_lock(&job->lock);
-    const size_t j = job->next_chunk < job->n_chunks && !job->stop ? job->next_chunk++ : job->n_chunks;
+    const bool go = job->next_todo < job->n_todo && !job->stop && !interrupted(job->req);
+    const size_t j = go ? job->todo[job->next_todo++] : SIZE_MAX;
     pthread_mutex_unlock(&job->lock);
-    if (j >= job->n_chunks)
+    if (j == SIZE_MAX)
       return NULL;
-    job->chunk_status[j] = run_chunk(job, j, &job->chunk_err[j]);
-    if (job->chunk_status[j] != GR_OK) {
+    gr__chunk_t *c = &job->chunks[j];
+    gr_error_init(&c->err);
+    c->status = run_chunk(job, j, &c->err);
+    if (c->status == GR_OK && job->journal)
+      c->status = gr__journal_save(job->journal, &job->lay, j, c, job->out->points, &c->err);
+    c->have = true;
+    if (c->status != GR_OK) {
       pthread_mutex_lock(&job->lock);
       job->stop = true;
       pthread_mutex_unlock(&job->lock);
@@ -551,10 +588,8 @@ static void *sweep_worker(void *arg) {
   }
 }
 
-gr_status gr_sweep_run(const gr_system_t *sys, const gr_model_t *model, const gr_sweep_builder_t *builder,
-                       const gr_sweep_request_t *req, gr_sweep_progress_fn progress, void *user,
-                       gr_sweep_t *out, gr_error_t *err) {
-  memset(out, 0, sizeof *out);
+static gr_status check_request(const gr_sweep_builder_t *builder, const gr_sweep_request_t *req,
+                               size_t *n_out, gr_error_t *err) {
   if (req->values) {
     for (size_t i = 0; i < req->n_values; ++i)
       if (!isfinite(req->values[i]) || (i > 0 && !(req->values[i] > req->values[i - 1])) ||
@@ -574,58 +609,176 @@ gr_status gr_sweep_run(const gr_system_t *sys, const gr_model_t *model, const gr
     return gr_error_add(err, GR_E_INPUT, "sweep: samples_per_rev %d; at least 4", req->samples_per_rev);
   if (req->jobs < 0 || req->jobs > 256)
     return gr_error_add(err, GR_E_INPUT, "sweep: %d jobs; 1 to 256 (0 = 1)", req->jobs);
+  *n_out = n;
+  return GR_OK;
+}
+
+/* Another process can rebuild the sweep only from a study file, and only with the study-key builder
+ * of that same origin (or none, for a speed sweep). */
+static bool portable(const gr_sweep_builder_t *builder, const gr_sweep_request_t *req) {
+  if (!req->origin || !req->origin->study_path[0])
+    return false;
+  if (!builder)
+    return !req->origin->key[0];
+  return builder->build == gr_sweep_param_build && builder->user == (const void *)req->origin &&
+         req->origin->key[0];
+}
+
+/* Runs the todo chunks on the calling thread and up to jobs - 1 more. */
+static void run_todo(sweep_job_t *job) {
+  pthread_mutex_init(&job->lock, NULL);
+  size_t workers = job->req->jobs > 1 ? (size_t)job->req->jobs : 1;
+  if (workers > job->n_todo)
+    workers = job->n_todo ? job->n_todo : 1;
+  pthread_t threads[256];
+  size_t started = 0;
+  for (; started + 1 < workers; ++started)
+    if (pthread_create(&threads[started], NULL, sweep_worker, job) != 0)
+      break; /* fewer threads: the calling thread still takes every chunk that is left */
+  sweep_worker(job);
+  for (size_t t = 0; t < started; ++t)
+    pthread_join(threads[t], NULL);
+  pthread_mutex_destroy(&job->lock);
+}
+
+/* Reports the points of chunks that were not computed here (journal, other ranks) to the progress
+ * callback, so its count still reaches the total. */
+static void report_chunk(sweep_job_t *job, size_t j) {
+  if (!job->progress)
+    return;
+  const size_t first = j * job->lay.chunk,
+               last = first + job->lay.chunk < job->lay.n ? first + job->lay.chunk : job->lay.n;
+  for (size_t k = first; k < last; ++k)
+    job->progress(job->user, ++job->done, job->lay.n, &job->out->points[k]);
+}
+
+/* Rank 0 collects every other rank's chunks; the other ranks send theirs. */
+static gr_status exchange(sweep_job_t *job, int rank, int size, gr_error_t *err) {
+  gr__buf_t mine = {0}, all = {0};
+  if (rank > 0)
+    for (size_t j = (size_t)rank; j < job->lay.n_chunks; j += (size_t)size)
+      if (job->chunks[j].have)
+        gr__chunk_encode(&mine, &job->lay, j, &job->chunks[j], job->out->points);
+  if (mine.failed) {
+    gr__buf_free(&mine);
+    mine = (gr__buf_t){0}; /* rank 0 then finds the chunks missing and says so */
+  }
+  gr_status st = gr__dist_gather(job->req->dist, &mine, rank == 0 ? &all : NULL, err);
+  gr__reader_t r = {all.data, all.len, 0, false};
+  while (st == GR_OK && rank == 0 && r.pos < r.len) {
+    const size_t j = gr__chunk_decode(&r, &job->lay, job->chunks, job->out->points);
+    if (j == SIZE_MAX) {
+      st = gr_error_add(err, GR_E_INTERNAL, "sweep: a damaged chunk record from another rank");
+      break;
+    }
+    report_chunk(job, j);
+  }
+  gr__buf_free(&mine);
+  gr__buf_free(&all);
+  return st;
+}
+
+/* Chunks are owned round-robin by rank; an owned chunk already in the journal is read back instead of
+ * computed. */
+static gr_status plan_chunks(sweep_job_t *job, int rank, int size, gr_error_t *err) {
+  job->todo = gr_calloc(job->lay.n_chunks ? job->lay.n_chunks : 1, sizeof *job->todo, err);
+  if (!job->todo)
+    return GR_E_NOMEM;
+  for (size_t j = (size_t)rank; j < job->lay.n_chunks; j += (size_t)size) {
+    if (job->journal && job->req->resume &&
+        gr__journal_load(job->journal, &job->lay, j, job->chunks, job->out->points) &&
+        job->chunks[j].status == GR_OK) {
+      ++job->out->resumed_chunks;
+      if (rank == 0)
+        report_chunk(job, j);
+      continue;
+    }
+    job->todo[job->n_todo++] = j;
+  }
+  return GR_OK;
+}
+
+/* The first failing chunk in sweep order reports; a later one may only have been stopped by it. */
+static gr_status sweep_status(const sweep_job_t *job, gr_error_t *err) {
+  for (size_t j = 0; j < job->lay.n_chunks; ++j) {
+    const gr__chunk_t *c = &job->chunks[j];
+    if (c->have && c->status != GR_OK)
+      return gr_error_add(err, c->status, "%s", c->err.text);
+  }
+  for (size_t j = 0; j < job->lay.n_chunks; ++j)
+    if (!job->chunks[j].have)
+      return gr_error_add(err, GR_E_INTERNAL, "sweep: chunk %zu of %zu was not computed", j,
+                          job->lay.n_chunks);
+  return GR_OK;
+}
+
+gr_status gr_sweep_run(const gr_system_t *sys, const gr_model_t *model, const gr_sweep_builder_t *builder,
+                       const gr_sweep_request_t *req, gr_sweep_progress_fn progress, void *user,
+                       gr_sweep_t *out, gr_error_t *err) {
+  memset(out, 0, sizeof *out);
+  size_t n = 0;
+  gr_status st = check_request(builder, req, &n, err);
+  if (st != GR_OK)
+    return st;
+  const bool from_file = portable(builder, req);
   sweep_job_t job = {.sys = sys,
                      .model = model,
                      .builder = builder,
                      .req = req,
                      .out = out,
-                     .n = n,
-                     .chunk = req->chunk_size ? req->chunk_size : 8,
-                     .bins = req->waterfall_bins ? req->waterfall_bins : 256,
+                     .lay = {.n = n,
+                             .chunk = req->chunk_size ? req->chunk_size : 8,
+                             .bins = req->waterfall_bins ? req->waterfall_bins : 256},
                      .progress = progress,
                      .user = user};
-  job.n_chunks = (n + job.chunk - 1) / job.chunk;
+  job.lay.n_chunks = (n + job.lay.chunk - 1) / job.lay.chunk;
+  if (from_file && req->journal && gr__journal_key(req, req->origin, job.lay.key))
+    job.journal = req->journal;
+  const int size = from_file ? gr_dist_size(req->dist) : 1, rank = size > 1 ? gr_dist_rank(req->dist) : 0;
   out->points = gr_calloc(n, sizeof *out->points, err);
-  job.chunk_status = gr_calloc(job.n_chunks, sizeof *job.chunk_status, err);
-  job.chunk_err = gr_calloc(job.n_chunks, sizeof *job.chunk_err, err);
-  if (!out->points || !job.chunk_status || !job.chunk_err) {
+  job.chunks = gr_calloc(job.lay.n_chunks, sizeof *job.chunks, err);
+  if (!out->points || !job.chunks) {
     free(out->points);
     out->points = NULL;
-    free(job.chunk_status);
-    free(job.chunk_err);
+    free(job.chunks);
+    if (size > 1 && rank > 0) { /* rank 0 waits for this rank's share: it gets none */
+      gr__buf_t none = {0};
+      gr__dist_gather(req->dist, &none, NULL, err);
+    }
     return GR_E_NOMEM;
   }
   out->n_points = n;
-  out->waterfall_bins = job.bins;
+  out->waterfall_bins = job.lay.bins;
+  out->n_chunks = job.lay.n_chunks;
   snprintf(out->probe, sizeof out->probe, "%s", req->probe);
-  for (size_t j = 0; j < job.n_chunks; ++j)
-    gr_error_init(&job.chunk_err[j]);
-  pthread_mutex_init(&job.lock, NULL);
-  size_t workers = req->jobs > 1 ? (size_t)req->jobs : 1;
-  if (workers > job.n_chunks)
-    workers = job.n_chunks;
-  pthread_t threads[256];
-  size_t started = 0;
-  for (; started + 1 < workers; ++started)
-    if (pthread_create(&threads[started], NULL, sweep_worker, &job) != 0)
-      break; /* fewer threads: the calling thread still takes every chunk that is left */
-  sweep_worker(&job);
-  for (size_t t = 0; t < started; ++t)
-    pthread_join(threads[t], NULL);
-  pthread_mutex_destroy(&job.lock);
-  /* The first failing chunk in sweep order reports; a later one may only have been stopped by it. */
-  gr_status st = GR_OK;
-  for (size_t j = 0; j < job.n_chunks && st == GR_OK; ++j)
-    if (job.chunk_status[j] != GR_OK) {
-      st = job.chunk_status[j];
-      gr_error_add(err, st, "%s", job.chunk_err[j].text);
-    }
-  if (st == GR_OK) {
-    snprintf(out->unit, sizeof out->unit, "%s", job.unit);
-    snprintf(out->rate_unit, sizeof out->rate_unit, "%s", job.rate_unit);
+  bool sent = false;
+  if (size > 1 && rank == 0) {
+    gr__buf_t msg = {0};
+    gr__job_encode(&msg, req, builder != NULL);
+    st = msg.failed ? gr_error_add(err, GR_E_NOMEM, "sweep: out of memory")
+                    : gr__dist_send_job(req->dist, &msg, err);
+    sent = st == GR_OK;
+    gr__buf_free(&msg);
   }
-  free(job.chunk_status);
-  free(job.chunk_err);
+  if (st == GR_OK)
+    st = plan_chunks(&job, rank, size, err);
+  if (st == GR_OK)
+    run_todo(&job);
+  /* Once the ranks have the job, every one of them joins the exchange whatever happened here. */
+  if (size > 1 && (rank > 0 || sent)) {
+    const gr_status xs = exchange(&job, rank, size, err);
+    if (st == GR_OK)
+      st = xs;
+  }
+  if (st == GR_OK && rank == 0)
+    st = sweep_status(&job, err);
+  if (st == GR_OK) {
+    out->strobe_period_revs = job.chunks[0].period_revs;
+    snprintf(out->unit, sizeof out->unit, "%s", job.chunks[0].unit);
+    snprintf(out->rate_unit, sizeof out->rate_unit, "%s", job.chunks[0].rate_unit);
+  }
+  free(job.todo);
+  free(job.chunks);
   if (st != GR_OK)
     gr_sweep_free(out);
   return st;

@@ -11,6 +11,19 @@ add_test(NAME report_browser_run
          COMMAND ${PROJECT_SOURCE_DIR}/tests/report/browser_check.sh --run $<TARGET_FILE:gearrotor-cli>
                  ${PROJECT_SOURCE_DIR}/tests/data/report-smoke.yaml ${CMAKE_CURRENT_BINARY_DIR}/browser-run)
 set_tests_properties(report_browser_run PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
+# Sweeps across MPI ranks and threads give the same files; a killed run resumes to the same files.
+add_test(NAME cli_mpi_identical
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_identical.sh $<TARGET_FILE:gearrotor-cli>
+                 ${PROJECT_SOURCE_DIR}/tests/data/mpi-smoke.yaml ${CMAKE_CURRENT_BINARY_DIR}/mpi-identical)
+set_tests_properties(cli_mpi_identical PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400)
+add_test(NAME cli_resume_identical
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_identical.sh $<TARGET_FILE:gearrotor-cli>
+                 ${PROJECT_SOURCE_DIR}/tests/data/mpi-smoke.yaml ${CMAKE_CURRENT_BINARY_DIR}/resume-identical)
+set_tests_properties(cli_resume_identical PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400)
+add_test(NAME cli_failed_point
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/failed_point.sh $<TARGET_FILE:gearrotor-cli>
+                 ${PROJECT_SOURCE_DIR}/tests/data/failed-point.yaml ${CMAKE_CURRENT_BINARY_DIR}/failed-point)
+set_tests_properties(cli_failed_point PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 200)
 
 # Bad input end to end through `run` (and `check`): the study catalogue, study sections, variants,
 # user meshes, templates, unwritable output and a full disk; nothing may be left behind.

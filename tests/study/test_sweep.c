@@ -6,10 +6,12 @@
 #include <stdint.h>
 
 #include <cmocka.h>
+#include <dirent.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "gearrotor/config.h"
 #include "gearrotor/sweep.h"
@@ -341,12 +343,189 @@ static void test_threads_give_identical_results(void **state) {
   gr_system_free(&sys);
 }
 
+/* The seed system on a coarse mesh, loaded from the file with overrides, so that the sweep's origin
+ * (what a journal is keyed by and other ranks rebuild from) describes exactly this system. */
+static const gr_config_override_t coarse[] = {{"shafts.driver.element_length", "100 mm"},
+                                              {"shafts.driven.element_length", "100 mm"},
+                                              {"solver.method", "rk4"},
+                                              {"solver.step", "5e-6 s"}};
+
+static void load_origin(gr_sweep_param_t *origin, gr_system_t *sys, gr_model_t *model) {
+  memset(origin, 0, sizeof *origin);
+  snprintf(origin->study_path, sizeof origin->study_path, "%s", GR_SOURCE_DIR "/examples/seed-baseline.yaml");
+  origin->fixed = coarse;
+  origin->n_fixed = 4;
+  gr_error_t err;
+  gr_error_init(&err);
+  assert_int_equal(gr_config_load_overrides(origin->study_path, coarse, 4, sys, &err), GR_OK);
+  assert_int_equal(gr_model_build(sys, model, &err), GR_OK);
+}
+
+/* Bit for bit the same points (a journalled chunk is the computed chunk, wall time included). */
+static void assert_same_points(const gr_sweep_t *a, const gr_sweep_t *b) {
+  assert_int_equal(a->n_points, b->n_points);
+  assert_string_equal(a->unit, b->unit);
+  assert_string_equal(a->rate_unit, b->rate_unit);
+  assert_true(a->strobe_period_revs == b->strobe_period_revs);
+  for (size_t k = 0; k < a->n_points; ++k) {
+    const gr_sweep_point_t *p = &a->points[k], *q = &b->points[k];
+    assert_memory_equal(&p->value, &q->value, sizeof p->value);
+    assert_int_equal(p->status, q->status);
+    assert_string_equal(p->message, q->message);
+    const double x[] = {p->mean, p->rms,     p->peak_to_peak, p->min,
+                        p->max,  p->lambda1, p->k01,          p->wall_seconds};
+    const double y[] = {q->mean, q->rms,     q->peak_to_peak, q->min,
+                        q->max,  q->lambda1, q->k01,          q->wall_seconds};
+    assert_memory_equal(x, y, sizeof x);
+    assert_int_equal(p->n_strobe, q->n_strobe);
+    if (p->n_strobe)
+      assert_memory_equal(p->strobe, q->strobe, p->n_strobe * sizeof *p->strobe);
+    assert_int_equal(p->strobe_rate != NULL, q->strobe_rate != NULL);
+    if (p->strobe_rate)
+      assert_memory_equal(p->strobe_rate, q->strobe_rate, p->n_strobe * sizeof *p->strobe_rate);
+    assert_int_equal(p->waterfall != NULL, q->waterfall != NULL);
+    if (p->waterfall)
+      assert_memory_equal(p->waterfall, q->waterfall, a->waterfall_bins * sizeof *p->waterfall);
+    assert_int_equal(p->n_peaks, q->n_peaks);
+    for (size_t i = 0; i < p->n_peaks; ++i) {
+      assert_string_equal(p->peaks[i].name, q->peaks[i].name);
+      assert_memory_equal(&p->peaks[i].freq, &q->peaks[i].freq, sizeof p->peaks[i].freq);
+    }
+    assert_int_equal(p->label, q->label);
+    assert_int_equal(p->period, q->period);
+    assert_string_equal(p->evidence, q->evidence);
+  }
+}
+
+/* Cuts the first chunk file of the journal in half, as a crash in mid-write without the rename
+ * could not, but a damaged disk could. */
+static void damage_one_chunk(const char *dir) {
+  DIR *d = opendir(dir);
+  assert_non_null(d);
+  struct dirent *e;
+  char path[1200] = "";
+  while ((e = readdir(d)) != NULL)
+    if (strstr(e->d_name, ".chunk") && !path[0])
+      snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+  closedir(d);
+  assert_true(path[0] != '\0');
+  FILE *f = fopen(path, "rb");
+  assert_non_null(f);
+  fseek(f, 0, SEEK_END);
+  const long len = ftell(f);
+  fclose(f);
+  assert_int_equal(truncate(path, len / 2), 0);
+}
+
+/* Every finished chunk is journalled; a resumed sweep reads them back bit for bit instead of computing
+ * them, a damaged chunk is computed again, and a changed request never reuses another sweep's chunks. */
+static void test_journal_resume(void **state) {
+  (void)state;
+  gr_sweep_param_t origin;
+  gr_system_t sys;
+  gr_model_t model;
+  load_origin(&origin, &sys, &model);
+  char dir[] = "/tmp/gr-test-journal-XXXXXX";
+  assert_non_null(mkdtemp(dir));
+  gr_sweep_request_t req = gr_sweep_request_default(&sys, 2500 * RPM, 3500 * RPM, 500 * RPM);
+  req.transient_revs = 20;
+  req.revs = 6;
+  req.chunk_size = 1;
+  req.origin = &origin;
+  req.journal = dir;
+  gr_sweep_t first, again;
+  gr_error_t err;
+  gr_error_init(&err);
+  assert_int_equal(gr_sweep_run(&sys, &model, NULL, &req, NULL, NULL, &first, &err), GR_OK);
+  assert_int_equal(first.n_chunks, 3);
+  assert_int_equal(first.resumed_chunks, 0);
+
+  req.resume = true;
+  assert_int_equal(gr_sweep_run(&sys, &model, NULL, &req, NULL, NULL, &again, &err), GR_OK);
+  assert_int_equal(again.resumed_chunks, 3);
+  assert_same_points(&first, &again);
+  gr_sweep_free(&again);
+
+  damage_one_chunk(dir);
+  assert_int_equal(gr_sweep_run(&sys, &model, NULL, &req, NULL, NULL, &again, &err), GR_OK);
+  assert_int_equal(again.resumed_chunks, 2);
+  /* The recomputed chunk has its own wall time; everything else is the same. */
+  for (size_t k = 0; k < 3; ++k)
+    again.points[k].wall_seconds = first.points[k].wall_seconds;
+  assert_same_points(&first, &again);
+  gr_sweep_free(&again);
+
+  req.revs = 4; /* another sweep: none of the chunks is its own */
+  req.to = req.from;
+  assert_int_equal(gr_sweep_run(&sys, &model, NULL, &req, NULL, NULL, &again, &err), GR_OK);
+  assert_int_equal(again.resumed_chunks, 0);
+  assert_true(again.points[0].rms != first.points[0].rms);
+  gr_sweep_free(&again);
+
+  gr_sweep_journal_remove(dir);
+  assert_int_equal(access(dir, F_OK), -1);
+  gr_sweep_free(&first);
+  gr_model_free(&model);
+  gr_system_free(&sys);
+}
+
+/* A point that diverges is marked failed with its value, the time and the solver's message, and the
+ * sweep goes on: the next point starts from the static equilibrium, exactly as if it came first. */
+static void test_failed_point_restarts_continuation(void **state) {
+  (void)state;
+  gr_sweep_param_t origin;
+  gr_system_t sys;
+  gr_model_t model;
+  load_origin(&origin, &sys, &model);
+  snprintf(origin.key, sizeof origin.key, "bearings.driver-left.contact_stiffness");
+  snprintf(origin.unit, sizeof origin.unit, "N/m");
+  const double values[] = {2e8, 1e14}; /* 1e14 N/m is far beyond what RK4 at 5e-6 s integrates */
+  gr_sweep_request_t req = gr_sweep_request_default(&sys, 0, 0, 0);
+  req.values = values;
+  req.n_values = 2;
+  req.direction = GR_SWEEP_DOWN;
+  req.transient_revs = 20;
+  req.revs = 6;
+  req.origin = &origin;
+  const gr_sweep_builder_t builder = {gr_sweep_param_build, &origin};
+  gr_sweep_t sw, alone;
+  gr_error_t err;
+  gr_error_init(&err);
+  assert_int_equal(gr_sweep_run(&sys, &model, &builder, &req, NULL, NULL, &sw, &err), GR_OK);
+  const gr_sweep_point_t *bad = &sw.points[0];
+  assert_true(bad->value == 1e14);
+  assert_int_not_equal(bad->status, GR_OK);
+  print_message("%s\n", bad->message);
+  assert_non_null(strstr(bad->message, "bearings.driver-left.contact_stiffness = 1e+14 N/m: "));
+  assert_non_null(strstr(bad->message, "t = "));
+  assert_non_null(strstr(bad->message, "rk4"));
+  assert_int_equal(bad->n_strobe, 0);
+  assert_true(isnan(bad->rms));
+  assert_int_equal(sw.points[1].status, GR_OK);
+
+  req.n_values = 1; /* 2e8 N/m alone, from the static equilibrium */
+  assert_int_equal(gr_sweep_run(&sys, &model, &builder, &req, NULL, NULL, &alone, &err), GR_OK);
+  assert_true(alone.points[0].rms == sw.points[1].rms);
+  assert_int_equal(alone.points[0].n_strobe, sw.points[1].n_strobe);
+  assert_memory_equal(alone.points[0].strobe, sw.points[1].strobe, alone.points[0].n_strobe * sizeof(double));
+  gr_sweep_free(&alone);
+  gr_sweep_free(&sw);
+  gr_model_free(&model);
+  gr_system_free(&sys);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_forcing_period),           cmocka_unit_test(test_sweep_up_down),
-      cmocka_unit_test(test_unsettled_point),          cmocka_unit_test(test_bands_and_compare),
-      cmocka_unit_test(test_forcing_frequencies),      cmocka_unit_test(test_threads_give_identical_results),
-      cmocka_unit_test(test_section_period_asked_for), cmocka_unit_test(test_param_sweep),
+      cmocka_unit_test(test_forcing_period),
+      cmocka_unit_test(test_sweep_up_down),
+      cmocka_unit_test(test_unsettled_point),
+      cmocka_unit_test(test_bands_and_compare),
+      cmocka_unit_test(test_forcing_frequencies),
+      cmocka_unit_test(test_threads_give_identical_results),
+      cmocka_unit_test(test_section_period_asked_for),
+      cmocka_unit_test(test_param_sweep),
+      cmocka_unit_test(test_journal_resume),
+      cmocka_unit_test(test_failed_point_restarts_continuation),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

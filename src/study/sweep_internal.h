@@ -1,0 +1,88 @@
+/* Inside the study module: the binary record of a finished sweep chunk, shared by the journal
+ * (journal.c: one file per chunk) and the MPI transfer (distribute.c), and the pieces of one sweep
+ * that a serving rank runs (sweep.c). Records hold the doubles bit for bit, so a chunk read back or
+ * received from another rank is the chunk that was computed. */
+#ifndef GR_SWEEP_INTERNAL_H
+#define GR_SWEEP_INTERNAL_H
+
+#include "gearrotor/sweep.h"
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+/* A growable byte buffer; a failed allocation sets failed and drops later writes. */
+typedef struct {
+  unsigned char *data;
+  size_t len, cap;
+  bool failed;
+} gr__buf_t;
+
+void gr__buf_free(gr__buf_t *b);
+void gr__buf_put(gr__buf_t *b, const void *data, size_t n);
+void gr__buf_u64(gr__buf_t *b, uint64_t v);
+void gr__buf_f64(gr__buf_t *b, double v);
+void gr__buf_str(gr__buf_t *b, const char *s);
+
+/* A reader over a record; a read past the end sets bad and yields zeros. */
+typedef struct {
+  const unsigned char *data;
+  size_t len, pos;
+  bool bad;
+} gr__reader_t;
+
+void gr__get(gr__reader_t *r, void *out, size_t n);
+uint64_t gr__get_u64(gr__reader_t *r);
+double gr__get_f64(gr__reader_t *r);
+/* Copies a string into out (cap bytes, truncated). */
+void gr__get_str(gr__reader_t *r, char *out, size_t cap);
+/* A malloc'd copy of the next string (NULL when bad). */
+char *gr__get_strdup(gr__reader_t *r);
+
+/* What a chunk yields besides its points: taken from the chunk's first point. */
+typedef struct {
+  gr_status status;
+  gr_error_t err;
+  char unit[8], rate_unit[8];
+  double period_revs;
+  bool have; /* computed, read from the journal, or received */
+} gr__chunk_t;
+
+/* How the points of one sweep are cut: chunk j holds points [j*chunk, min((j+1)*chunk, n)). */
+typedef struct {
+  size_t n, chunk, n_chunks, bins;
+  char key[65]; /* the journal key (sweep identity), "" when none */
+} gr__layout_t;
+
+/* Appends chunk j (its info and points) to b. */
+void gr__chunk_encode(gr__buf_t *b, const gr__layout_t *lay, size_t j, const gr__chunk_t *info,
+                      const gr_sweep_point_t *points);
+/* Reads one chunk record at r into points[] and chunks[] of the sweep laid out as lay (points of that
+ * chunk are freed first). Returns the chunk index, or SIZE_MAX when the record does not belong to this
+ * sweep or is damaged. */
+size_t gr__chunk_decode(gr__reader_t *r, const gr__layout_t *lay, gr__chunk_t *chunks,
+                        gr_sweep_point_t *points);
+
+/* The journal key: SHA-256 of the study text, the origin's overrides and key, and every field of the
+ * request that changes a number. False when the study cannot be read (no journal then). */
+bool gr__journal_key(const gr_sweep_request_t *req, const struct gr_sweep_param *origin, char key[65]);
+/* Writes chunk j's record durably (temporary file, fsync, rename, fsync of the folder). */
+gr_status gr__journal_save(const char *dir, const gr__layout_t *lay, size_t j, const gr__chunk_t *info,
+                           const gr_sweep_point_t *points, gr_error_t *err);
+/* Reads chunk j from the journal into points/chunks; false when absent or not of this sweep. */
+bool gr__journal_load(const char *dir, const gr__layout_t *lay, size_t j, gr__chunk_t *chunks,
+                      gr_sweep_point_t *points);
+
+/* The sweep description a serving rank needs (origin, request, values, journal), and back. */
+void gr__job_encode(gr__buf_t *b, const gr_sweep_request_t *req, bool has_builder);
+/* Runs the chunks of the encoded sweep that belong to rank of size and encodes them into out. */
+gr_status gr__job_serve(const unsigned char *job, size_t len, int rank, int size, gr__buf_t *out,
+                        gr_error_t *err);
+
+/* MPI transfer (distribute.c). Rank 0: sends the job to every other rank. */
+gr_status gr__dist_send_job(gr_dist_t *dist, const gr__buf_t *job, gr_error_t *err);
+/* Every rank: collects each rank's encoded chunks at rank 0 (all: rank 0's receive buffer, one
+ * record stream after another; other ranks pass all NULL). */
+gr_status gr__dist_gather(gr_dist_t *dist, const gr__buf_t *mine, gr__buf_t *all, gr_error_t *err);
+
+#endif
