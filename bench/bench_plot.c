@@ -55,7 +55,7 @@ int main(int argc, char **argv) {
       {1000 + 0.6699 * to_rpm, 1000 + 0.9284 * to_rpm, "chaotic", GR_PLOT_STATE_CHAOTIC},
       {1000 + 0.9284 * to_rpm, 6000, "window + chaos", GR_PLOT_STATE_OTHER},
   };
-  gr_plot_bifurcation_t data = {x, y, n, bands, 3};
+  gr_plot_bifurcation_t data = {x, y, n, bands, 3, NULL, 0};
   gr_plot_options_t opt = gr_plot_options_default();
   opt.title = "Bifurcation diagram (10<sup>6</sup> points)";
   opt.x_label = "speed <i>n</i> (rpm)";

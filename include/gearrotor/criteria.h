@@ -34,6 +34,7 @@
 
 #include "gearrotor/core.h"
 #include "gearrotor/modal.h"
+#include "gearrotor/orbit.h"
 #include "gearrotor/sweep.h"
 
 #include <stdbool.h>
@@ -119,6 +120,11 @@ double gr_criterion_zeta_at(const gr_campbell_t *campbell, size_t track, double 
 gr_status gr_criterion_separation_margin(const gr_campbell_t *campbell, double n_min, double n_max,
                                          bool include_mesh, gr_criterion_result_t **results,
                                          size_t *n_results, gr_error_t *err);
+
+/* No period doubling of the continued periodic orbit (any branch) with its parameter in [from, to]
+ * (rad/s) when speed is true, anywhere on the continuation otherwise. value: the number of them. */
+gr_status gr_criterion_no_period_doubling(const gr_orbit_diagram_t *d, bool speed, double from, double to,
+                                          gr_criterion_result_t *out, gr_error_t *err);
 
 #ifdef __cplusplus
 }

@@ -6,6 +6,7 @@
 
 #include "gearrotor/modal.h"
 #include "gearrotor/model.h"
+#include "gearrotor/orbit.h"
 #include "gearrotor/simulate.h"
 #include "gearrotor/sweep.h"
 #include "gearrotor/system.h"
@@ -14,21 +15,6 @@
 
 #ifdef __cplusplus
 extern "C" {
-/* Snapshot figures of one time response (the paper's Figure 2) into the existing folder dir: time,
- * spectrum, phase, poincare and orbit (.png, .svg). probe and rate are columns of sim (the probe and
- * its time derivative); samples_per_rev as simulated. */
-gr_status gr_figures_snapshot(const gr_system_t *sys, const gr_model_t *model, const gr_simulation_t *sim,
-                              size_t probe, size_t rate, double speed, int samples_per_rev, const char *dir,
-                              gr_error_t *err);
-
-/* The Campbell diagram to base.png and base.svg: tracks by whirl, 1X of both shafts, the mesh-order
- * line and the critical speeds. */
-gr_status gr_figures_campbell(const char *base, const gr_system_t *sys, const gr_model_t *model,
-                              const gr_campbell_t *campbell, gr_error_t *err);
-
-#ifdef __cplusplus
-}
-#endif
 #endif
 
 /* How the swept value is shown on the x axis. */
@@ -38,6 +24,9 @@ typedef struct gr_sweep_figure_axis {
   bool is_speed;     /* order lines are drawn only against speed in rpm */
   double (*display)(const struct gr_sweep_figure_axis *axis, double value);
   const void *user; /* for display */
+  /* Periodic orbits continued over the sweep's range (parameter in the sweep's value units, probe 0
+   * the sweep's probe at the Poincare point), drawn over the bifurcation diagram; NULL: none. */
+  const gr_orbit_diagram_t *orbits;
 } gr_sweep_figure_axis_t;
 
 /* Writes dir/bifurcation, waterfall, rms and (when computed) lambda1 as .png and .svg. orders are the

@@ -149,6 +149,10 @@ typedef struct {
   size_t n;
   const gr_plot_band_t *bands;
   size_t n_bands;
+  /* Drawn over the raster: periodic-orbit branches from continuation (stable solid, unstable dashed)
+   * and bifurcation points as markers, each with its legend entry. */
+  const gr_plot_series_t *overlay;
+  size_t n_overlay;
 } gr_plot_bifurcation_t;
 gr_status gr_plot_bifurcation(const gr_plot_bifurcation_t *data, const gr_plot_options_t *opt,
                               const char *base, gr_error_t *err);

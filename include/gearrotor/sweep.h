@@ -128,6 +128,10 @@ typedef struct {
  * mesh when the driven gear carries unbalance (40/50 teeth: 5 revolutions). */
 double gr_forcing_period_revs(const gr_system_t *sys, const gr_model_t *model);
 
+/* The true least period, for periodic orbits: 1 / gcd(mesh orders) revolution (1/z1: one mesh period)
+ * when no unbalance acts, else gr_forcing_period_revs (sweeps keep that one: one sample a revolution). */
+double gr_forcing_least_period_revs(const gr_system_t *sys, const gr_model_t *model);
+
 /* False when some forcing has no common period with the shafts: a ball bearing's varying compliance
  * turns at n_balls x the cage speed, an irrational multiple of the shaft speed in general. */
 bool gr_forcing_is_periodic(const gr_system_t *sys, const gr_model_t *model);
@@ -156,13 +160,13 @@ gr_status gr_sweep_run(const gr_system_t *sys, const gr_model_t *model, const gr
                        gr_sweep_t *out, gr_error_t *err);
 void gr_sweep_free(gr_sweep_t *sweep);
 
+/* Removes a journal folder (gr_sweep_request_t.journal) with the chunk files in it. */
+void gr_sweep_journal_remove(const char *dir);
+
 /* A study key as the swept parameter: each value v becomes the override key = "v unit" of the study
  * file (config.h), and the system and model are built from it. Keys separated by commas all take the
  * value ("gears.pinion.helix_angle,gears.wheel.helix_angle"). unit is the text written after the
  * number ("um", "deg"; "" = SI). */
-/* Removes a journal folder (gr_sweep_request_t.journal) with the chunk files in it. */
-void gr_sweep_journal_remove(const char *dir);
-
 typedef struct gr_sweep_param {
   char study_path[GR_PATH_MAX];
   char key[256]; /* "" with origin of a speed sweep: only the fixed overrides apply */
@@ -173,10 +177,6 @@ typedef struct gr_sweep_param {
 
 gr_status gr_sweep_param_build(void *param, double value, gr_system_t *sys, gr_model_t *model,
                                gr_error_t *err);
-
-/* ---------------------------------------------------------------------------------------------------
- * Band tables (the paper's Table 3) and comparisons of two sweeps (its Tables 4 and 5)
- * ------------------------------------------------------------------------------------------------- */
 
 /* ---------------------------------------------------------------------------------------------------
  * MPI (OpenMPI): rank 0 runs the program, the other ranks serve the sweeps it distributes
@@ -194,6 +194,10 @@ int gr_dist_serve(gr_dist_t *dist);
 /* Rank 0: releases the serving ranks with the exit status. Every rank: leaves MPI and frees dist.
  * Returns the status to exit with (the same on every rank). NULL: returns status. */
 int gr_dist_finish(gr_dist_t *dist, int status);
+
+/* ---------------------------------------------------------------------------------------------------
+ * Band tables (the paper's Table 3) and comparisons of two sweeps (its Tables 4 and 5)
+ * ------------------------------------------------------------------------------------------------- */
 
 typedef struct {
   double from, to;      /* swept values of the first and last point of the band */

@@ -291,7 +291,9 @@ typedef struct {
   double revs, transient_revs;               /* 0: the study's simulate section */
   char probe[96];                            /* "" = mesh.dte */
   bool lyapunov;                             /* lambda1 per point (the tangent method; RK4) */
-  int chunk;                                 /* points per chunk (0: 8); chunks run in parallel with --jobs */
+  bool continuation;        /* also continue the periodic orbit over the range (shooting, Floquet) */
+  int continuation_periods; /* forcing periods of the continued orbit (1) */
+  int chunk;                /* points per chunk (0: 8); chunks run in parallel with --jobs */
   gr_source_t src;
 } gr_sweep_spec_t;
 
@@ -330,7 +332,8 @@ typedef enum {
   GR_CRITERION_MAX_PEAK_TO_PEAK,  /* the sweep probe's peak-to-peak stays below limit */
   GR_CRITERION_SEPARATION_MARGIN, /* critical speeds keep the API 684 margin from the operating range */
   GR_CRITERION_NO_CONTACT_LOSS,   /* the mesh never opens on its drive flank in a sweep */
-  GR_CRITERION_BEARING_CLEARANCE  /* bearings stay within their clearance */
+  GR_CRITERION_BEARING_CLEARANCE, /* bearings stay within their clearance */
+  GR_CRITERION_NO_PERIOD_DOUBLING /* no period doubling of the continued orbit inside [from, to] */
 } gr_criterion_kind;
 
 typedef struct {

@@ -20,6 +20,8 @@ static const gr_cli_command_t commands[] = {
     {"simulate", "nonlinear time response at one speed (probes, RMS, CSV)", gr_cli_simulate_help,
      gr_cli_simulate},
     {"sweep", "speed sweep of the time response: bifurcation-diagram data", gr_cli_sweep_help, gr_cli_sweep},
+    {"continue", "periodic orbits continued in a parameter: stability, bifurcations", gr_cli_continue_help,
+     gr_cli_continue},
     {"analyze", "spectrum, embedding, D2, 0-1 test, lambda1 and state label of a CSV series",
      gr_cli_analyze_help, gr_cli_analyze},
     {"lyapunov", "Lyapunov exponents of the gear model at one speed (tangent method, sum rule)",

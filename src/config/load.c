@@ -307,6 +307,13 @@ static const gr__keydef sweep_keys[] = {
     NONNEG("transient_revs", GR_Q_DIMENSIONLESS, 0),
     KIND("probe", GR__K_TEXT, 0),
     KIND("lyapunov", GR__K_BOOL, 0),
+    KIND("continuation", GR__K_BOOL, 0),
+    {.key = "periods",
+     .kind = GR__K_INT,
+     .flags = GR__LO_GE | GR__HI_LE,
+     .lo = 1,
+     .hi = 64,
+     .rule = "must be >= 1 and <= 64"},
     {.key = "chunk",
      .kind = GR__K_INT,
      .flags = GR__LO_GE | GR__HI_LE,
@@ -320,13 +327,10 @@ static const gr__keydef variant_keys[] = {
     NAME("name", GR__REQ),
     KIND("set", GR__K_MAP, GR__REQ),
 };
-static const char *const criterion_names[] = {"no_chaos",
-                                              "max_rms",
-                                              "max_peak_to_peak",
-                                              "separation_margin",
-                                              "no_contact_loss",
-                                              "bearing_clearance_not_exceeded",
-                                              NULL}; /* = gr_criterion_kind order */
+static const char *const criterion_names[] = {"no_chaos",           "max_rms",
+                                              "max_peak_to_peak",   "separation_margin",
+                                              "no_contact_loss",    "bearing_clearance_not_exceeded",
+                                              "no_period_doubling", NULL}; /* = gr_criterion_kind order */
 static const gr__keydef criterion_keys[] = {
     {.key = "kind", .kind = GR__K_ENUM, .flags = GR__REQ, .options = criterion_names},
     KIND("sweep", GR__K_TEXT, 0),
@@ -351,11 +355,11 @@ static const gr__keydef solver_keys[] = {
     POSITIVE("atol", GR_Q_DIMENSIONLESS, 0),
     {.key = "max_steps", .kind = GR__K_INT, .flags = GR__LO_GE, .lo = 1, .rule = "must be >= 1"},
     KIND("allow_unstable_step", GR__K_BOOL, 0),
+    KIND("reduction", GR__K_TEXT, 0), /* auto, none, or a number of modes */
 };
 
 static const gr__keydef simulate_keys[] = {
     NONNEG("transient_revs", GR_Q_DIMENSIONLESS, 0),
-    KIND("reduction", GR__K_TEXT, 0), /* auto, none, or a number of modes */
     POSITIVE("revs", GR_Q_DIMENSIONLESS, 0),
     {.key = "samples_per_rev",
      .kind = GR__K_INT,
@@ -1316,10 +1320,6 @@ static void parse_model(loader_t *L, const gr__ynode *node, const char *path) {
     o->gravity[1] = -g;
 }
 
-static void parse_solver(loader_t *L, const gr__ynode *node, const char *path) {
-  gr_solver_options_t *o = &L->sys->solver;
-  gr__map m;
-  if (!node || !gr__map_open(&m, &L->c, node, path, solver_keys, N_OF(solver_keys)))
 static void parse_reduction(loader_t *L, gr__map *m, gr_solver_options_t *o) {
   char text[64], kpath[GR__PATH_LEN];
   if (gr__get_text(m, "reduction", text, sizeof text) != GR__GOT_OK)
@@ -1339,6 +1339,10 @@ static void parse_reduction(loader_t *L, gr__map *m, gr_solver_options_t *o) {
   }
 }
 
+static void parse_solver(loader_t *L, const gr__ynode *node, const char *path) {
+  gr_solver_options_t *o = &L->sys->solver;
+  gr__map m;
+  if (!node || !gr__map_open(&m, &L->c, node, path, solver_keys, N_OF(solver_keys)))
     return;
   int kind = 0;
   if (gr__get_enum(&m, "method", &kind) == GR__GOT_OK)
@@ -1348,11 +1352,11 @@ static void parse_reduction(loader_t *L, gr__map *m, gr_solver_options_t *o) {
   gr__get_num(&m, "atol", &o->atol);
   gr__get_int(&m, "max_steps", &o->max_steps);
   gr__get_bool(&m, "allow_unstable_step", &o->allow_unstable_step);
+  parse_reduction(L, &m, o);
 }
 
 static void parse_simulate(loader_t *L, const gr__ynode *node, const char *path) {
   gr_simulate_options_t *o = &L->sys->simulate;
-  parse_reduction(L, &m, o);
   gr__map m;
   set_src(L, &o->src, node);
   if (!node || !gr__map_open(&m, &L->c, node, path, simulate_keys, N_OF(simulate_keys)))
@@ -1586,6 +1590,10 @@ static void parse_sweep_spec(loader_t *L, const gr__ynode *node, const char *pat
   gr__get_num(&m, "revs", &sw->revs);
   gr__get_num(&m, "transient_revs", &sw->transient_revs);
   gr__get_bool(&m, "lyapunov", &sw->lyapunov);
+  gr__get_bool(&m, "continuation", &sw->continuation);
+  long periods = 1;
+  gr__get_int(&m, "periods", &periods);
+  sw->continuation_periods = (int)periods;
   long chunk = 0;
   if (gr__get_int(&m, "chunk", &chunk) == GR__GOT_OK)
     sw->chunk = (int)chunk;
@@ -1793,6 +1801,25 @@ static void parse_criteria(loader_t *L, const gr__ynode *node, const char *path)
                    "no sweep of this name in analyses.sweeps");
       }
     }
+    /* Period doublings come from the continuation of the periodic orbit, which a sweep runs only
+     * when asked to. */
+    if (c->kind == GR_CRITERION_NO_PERIOD_DOUBLING) {
+      const gr_sweep_spec_t *sw = NULL;
+      for (size_t s = 0; s < sys->analyses.n_sweeps; s++)
+        if (!c->sweep[0] || strcmp(sys->analyses.sweeps[s].name, c->sweep) == 0) {
+          sw = &sys->analyses.sweeps[s];
+          break;
+        }
+      if (sw && !sw->continuation) {
+        gr__path_key(kpath, ipath, "kind");
+        gr__report(&L->c, gr__map_value(&m, "kind"), kpath, "no_period_doubling",
+                   "needs its sweep ('%s') to set continuation: true", sw->name);
+      } else if (!sw) {
+        gr__path_key(kpath, ipath, "kind");
+        gr__report(&L->c, gr__map_value(&m, "kind"), kpath, "no_period_doubling",
+                   "needs a sweep with continuation: true in analyses.sweeps");
+      }
+    }
   }
   sys->n_criteria = n;
 }
@@ -1853,6 +1880,8 @@ static void init_defaults(gr_system_t *sys) {
   sys->solver.atol = 1e-12;
   sys->solver.max_steps = 0; /* the solver's own default */
   sys->solver.allow_unstable_step = false;
+  sys->solver.reduction =
+      GR_REDUCTION_AUTO; /* measured: 4x on the 25 mm seed model, neutral on coarse ones */
   sys->simulate.transient_revs = 200.0;
   sys->simulate.revs = 100.0;
   sys->simulate.samples_per_rev = 64;
@@ -1880,8 +1909,6 @@ static gr_status load_text(const char *text, size_t len, const char *name, const
   gr__ynode *root = NULL;
   gr_status st = gr__yaml_parse(text, len, name, &root, err);
   if (st != GR_OK)
-  sys->solver.reduction =
-      GR_REDUCTION_AUTO; /* measured: 4x on the 25 mm seed model, neutral on coarse ones */
     return st;
   if (n_ov && (st = gr__apply_overrides(root, name, ov, n_ov, err)) != GR_OK) {
     gr__ynode_free(root);

@@ -79,6 +79,8 @@ gr_status gr_plot_bifurcation(const gr_plot_bifurcation_t *data, const gr_plot_o
                             "samples per pixel", err);
   if (st == GR_OK)
     st = add_bands(c, data->bands, data->n_bands, err);
+  for (size_t i = 0; st == GR_OK && i < data->n_overlay; ++i)
+    st = gr_plot_chart_add_series(c, &data->overlay[i], err);
   return finish(c, st, base, err);
 }
 

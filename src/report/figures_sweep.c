@@ -5,6 +5,7 @@
 #include "gearrotor/plot.h"
 
 #include <math.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -52,6 +53,138 @@ static void free_bands(bands_t *b) {
   free(b->names);
 }
 
+/* The continuation drawn over the raster: each branch split where its stability changes (the runs
+ * share the point of change so the line stays connected), stable solid and unstable dashed, and the
+ * bifurcation points as markers, one legend entry per kind. */
+typedef struct {
+  gr_plot_series_t *series;
+  size_t n;
+  double *xy; /* x and y of every series, back to back */
+} overlay_t;
+
+static const struct {
+  gr_bif_type type;
+  const char *label;
+  gr_plot_marker_t marker;
+} bif_styles[] = {
+    {GR_BIF_PERIOD_DOUBLING, "period doubling", GR_PLOT_MARKER_TRIANGLE},
+    {GR_BIF_FOLD, "fold", GR_PLOT_MARKER_SQUARE},
+    {GR_BIF_NEIMARK_SACKER, "Neimark-Sacker", GR_PLOT_MARKER_DIAMOND},
+};
+
+/* The bifurcation between points a and b of a branch, if one was located there. */
+static const gr_orbit_bif_t *bif_between(const gr_orbit_diagram_t *d, size_t a, size_t b) {
+  const double lo = fmin(d->points[a].p, d->points[b].p), hi = fmax(d->points[a].p, d->points[b].p);
+  for (size_t i = 0; i < d->n_bifs; ++i)
+    if (d->bifs[i].branch == d->points[a].branch && d->bifs[i].p >= lo && d->bifs[i].p <= hi)
+      return &d->bifs[i];
+  return NULL;
+}
+
+static double probe_of(const gr_orbit_point_t *pt, double scale) {
+  return pt->n_probes ? scale * pt->probes[0] : NAN;
+}
+
+/* Where the stability changes between points a and b: the bifurcation located there, on the line
+ * between the two, or point b when none was located. */
+static void change_point(const gr_orbit_diagram_t *d, const gr_sweep_figure_axis_t *ax, double scale,
+                         size_t a, size_t b, double *x, double *y) {
+  const gr_orbit_point_t *pa = &d->points[a], *pb = &d->points[b];
+  const gr_orbit_bif_t *bf = bif_between(d, a, b);
+  const double p = bf ? bf->p : pb->p, t = pb->p != pa->p ? (p - pa->p) / (pb->p - pa->p) : 1;
+  *x = ax->display(ax, p);
+  *y = probe_of(pa, scale) + t * (probe_of(pb, scale) - probe_of(pa, scale));
+}
+
+static gr_status make_overlay(const gr_orbit_diagram_t *d, const gr_sweep_figure_axis_t *ax, double scale,
+                              double x_lo, double x_hi, overlay_t *o, gr_error_t *err) {
+  memset(o, 0, sizeof *o);
+  const size_t n_styles = sizeof bif_styles / sizeof bif_styles[0];
+  /* At most one series per point (a run per stability change) plus one per bifurcation kind; a run
+   * holds its points and at most two change points. */
+  o->series = gr_calloc(d->n_points + n_styles + 1, sizeof *o->series, err);
+  o->xy = gr_calloc(2 * (3 * d->n_points + d->n_bifs) + 1, sizeof *o->xy, err);
+  if (!o->series || !o->xy)
+    return GR_E_NOMEM;
+  double *next = o->xy;
+  bool labelled[2] = {false, false};
+  for (size_t b = 0; b < d->n_branches; ++b) {
+    const gr_orbit_branch_t *br = &d->branches[b];
+    size_t start = br->first;
+    const size_t end = br->first + br->count;
+    while (start < end) {
+      const bool stable = d->points[start].stable;
+      size_t stop = start + 1;
+      while (stop < end && d->points[stop].stable == stable)
+        ++stop;
+      /* A run starts and ends where the stability changes: at the located bifurcation (else at the
+       * neighbouring point), so that stable and unstable pieces meet there. */
+      const bool entry = start > br->first, exit_ = stop < end;
+      const size_t n = stop - start + entry + exit_;
+      double *x = next, *y = next + n;
+      next += 2 * n;
+      size_t k = 0;
+      if (entry)
+        change_point(d, ax, scale, start - 1, start, &x[k], &y[k]), ++k;
+      for (size_t j = start; j < stop; ++j, ++k) {
+        x[k] = ax->display(ax, d->points[j].p);
+        y[k] = probe_of(&d->points[j], scale);
+      }
+      if (exit_)
+        change_point(d, ax, scale, stop - 1, stop, &x[k], &y[k]);
+      /* Only over the sweep's own range: the continuation's last step may pass its end. */
+      for (k = 0; k < n; ++k)
+        if (x[k] < x_lo || x[k] > x_hi)
+          y[k] = NAN;
+      o->series[o->n++] = (gr_plot_series_t){.x = x,
+                                             .y = y,
+                                             .n = n,
+                                             .label = labelled[stable] ? NULL
+                                                      : stable         ? "stable periodic orbit"
+                                                                       : "unstable periodic orbit",
+                                             .draw = GR_PLOT_DRAW_LINE,
+                                             .color = 1,
+                                             .dash = stable ? GR_PLOT_DASH_SOLID : GR_PLOT_DASH_DASHED,
+                                             .line_width = 1.5};
+      labelled[stable] = true;
+      start = stop;
+    }
+  }
+  for (size_t s = 0; s < n_styles; ++s) {
+    double *x = next;
+    size_t n = 0;
+    for (size_t i = 0; i < d->n_bifs; ++i)
+      if (d->bifs[i].type == bif_styles[s].type)
+        ++n;
+    if (!n)
+      continue;
+    double *y = next + n;
+    next += 2 * n;
+    n = 0;
+    for (size_t i = 0; i < d->n_bifs; ++i) {
+      const gr_orbit_bif_t *bf = &d->bifs[i];
+      if (bf->type != bif_styles[s].type)
+        continue;
+      /* On the branch, between the points around it. */
+      const size_t a = bf->after_point < d->n_points ? bf->after_point : 0,
+                   b = a + 1 < d->n_points && d->points[a + 1].branch == d->points[a].branch ? a + 1 : a;
+      const gr_orbit_point_t *pa = &d->points[a], *pb = &d->points[b];
+      const double t = pb->p != pa->p ? (bf->p - pa->p) / (pb->p - pa->p) : 0;
+      x[n] = ax->display(ax, bf->p);
+      y[n++] = probe_of(pa, scale) + t * (probe_of(pb, scale) - probe_of(pa, scale));
+    }
+    o->series[o->n++] = (gr_plot_series_t){.x = x,
+                                           .y = y,
+                                           .n = n,
+                                           .label = bif_styles[s].label,
+                                           .draw = GR_PLOT_DRAW_MARKERS,
+                                           .color = 5,
+                                           .marker = bif_styles[s].marker,
+                                           .marker_size = 9};
+  }
+  return GR_OK;
+}
+
 static gr_status bifurcation(const gr_sweep_t *sw, size_t n_sweeps, const gr_sweep_figure_axis_t *ax,
                              const bands_t *bands, const char *dir, gr_error_t *err) {
   size_t n = 0;
@@ -80,9 +213,21 @@ static gr_status bifurcation(const gr_sweep_t *sw, size_t n_sweeps, const gr_swe
   opt.title = title;
   opt.x_label = ax->label;
   opt.y_label = ylabel;
-  const gr_plot_bifurcation_t data = {x, y, n, bands->plot, bands->n};
+  overlay_t ov = {0};
+  double x_lo = INFINITY, x_hi = -INFINITY;
+  for (size_t k = 0; k < n; ++k) {
+    x_lo = fmin(x_lo, x[k]);
+    x_hi = fmax(x_hi, x[k]);
+  }
+  const double slack = 1e-6 * (x_hi - x_lo);
+  gr_status st =
+      ax->orbits ? make_overlay(ax->orbits, ax, scale, x_lo - slack, x_hi + slack, &ov, err) : GR_OK;
+  const gr_plot_bifurcation_t data = {x, y, n, bands->plot, bands->n, ov.series, ov.n};
   snprintf(base, sizeof base, "%s/bifurcation", dir);
-  gr_status st = gr_plot_bifurcation(&data, &opt, base, err);
+  if (st == GR_OK)
+    st = gr_plot_bifurcation(&data, &opt, base, err);
+  free(ov.series);
+  free(ov.xy);
   free(x);
   free(y);
   return st;

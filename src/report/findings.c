@@ -101,6 +101,38 @@ static const char *dominant_state(const json_t *bands) {
   return best;
 }
 
+/* Where the continued periodic orbit bifurcates, and how: the statement a review can sign ("the
+ * orbit loses stability by period doubling at 5323 rpm"). */
+static void put_continuation(line_t *l, const json_t *c, const char *unit) {
+  if (!json_is_object(c))
+    return;
+  const json_t *bifs = json_object_get(c, "bifurcations");
+  if (!json_array_size(bifs)) {
+    put(l, " The periodic orbit, continued over the range, stays stable with no bifurcation.");
+    return;
+  }
+  put(l, " Continuation of the periodic orbit finds ");
+  size_t k;
+  const json_t *b;
+  json_array_foreach(bifs, k, b) {
+    if (k == MAX_RANGES_LISTED) {
+      put(l, " and %zu more", json_array_size(bifs) - k);
+      break;
+    }
+    if (k)
+      put(l, k + 1 == json_array_size(bifs) ? " and " : ", ");
+    put(l, "%s at ", str(b, "type"));
+    put_value(l, num(b, "value"), unit);
+    if (unit[0])
+      put(l, " %s", unit);
+    put(l, " (multiplier %.3f", num(b, "multiplier_re"));
+    if (num(b, "multiplier_im") != 0)
+      put(l, " %+.3fi", num(b, "multiplier_im"));
+    put(l, ")");
+  }
+  put(l, ".");
+}
+
 static void sweep_findings(const json_t *sw, json_t *out) {
   const json_t *bands = json_object_get(sw, "bands");
   const char *unit = str(sw, "unit"), *name = str(sw, "name"), *probe = str(sw, "probe");
@@ -168,6 +200,7 @@ static void sweep_findings(const json_t *sw, json_t *out) {
   const double w = num(sw, "chaotic_width");
   if (w > 0)
     put(&l, " Chaotic bands total %.4g%s%s.", w, unit[0] ? " " : "", unit);
+  put_continuation(&l, json_object_get(sw, "continuation"), unit);
   json_array_append_new(out, json_string(l.text));
 }
 

@@ -47,6 +47,9 @@ typedef struct {
   json_t *summary;
   json_t *timings;
   gr_sweep_t sweeps[GR_MAX_SWEEPS];
+  gr_orbit_diagram_t orbits[GR_MAX_SWEEPS]; /* the continued periodic orbit of a sweep, if asked for */
+  bool have_orbits[GR_MAX_SWEEPS];
+  double orbit_period_revs[GR_MAX_SWEEPS];
   double sweep_step_rpm[GR_MAX_SWEEPS];
   gr_campbell_t campbell;
   bool have_campbell;
@@ -449,11 +452,11 @@ static int sweep_progress(void *user, size_t done, size_t total, const gr_sweep_
     return 0;
   char lab[48];
   gr_state_text(pt->label, pt->period, 0, lab, sizeof lab);
+  if (pt->status != GR_OK)
+    say(p->r, "%ssweep %s: FAILED %s", isatty(STDERR_FILENO) ? "\n" : "", p->name, pt->message);
   if (!isatty(STDERR_FILENO)) {
     say(p->r, "sweep %s %zu/%zu at %.0f rpm: %s", p->name, done, total, pt->speed * RPM,
         pt->status == GR_OK ? lab : "FAILED");
-  if (pt->status != GR_OK)
-    say(p->r, "%ssweep %s: FAILED %s", isatty(STDERR_FILENO) ? "\n" : "", p->name, pt->message);
     return 0;
   }
   const double elapsed = now() - p->started, left = elapsed / (double)done * (double)(total - done);
@@ -495,11 +498,11 @@ static gr_status run_sweep(run_t *r, const gr_system_t *sys, const gr_model_t *m
                            const char *tag, gr_sweep_t *out, double *step_display, gr_error_t *err) {
   const bool speed = !strcmp(spec->param, "speed") || !strcmp(spec->param, "operating.speed");
   gr_sweep_param_t param = {.fixed = fixed, .n_fixed = n_fixed};
+  /* The study file and overrides also let other MPI ranks rebuild the sweep and key its journal. */
+  snprintf(param.study_path, sizeof param.study_path, "%s", r->study_path);
   double from = spec->from, to = spec->to, step = spec->step;
   if (!speed) {
     char *end;
-  /* The study file and overrides also let other MPI ranks rebuild the sweep and key its journal. */
-  snprintf(param.study_path, sizeof param.study_path, "%s", r->study_path);
     from = strtod(spec->from_text, &end);
     while (*end == ' ')
       ++end;
@@ -546,6 +549,11 @@ static gr_status run_sweep(run_t *r, const gr_system_t *sys, const gr_model_t *m
   req.jobs = r->opt->jobs;
   if (spec->chunk > 0)
     req.chunk_size = (size_t)spec->chunk;
+  req.origin = &param;
+  req.dist = r->opt->dist;
+  req.journal = r->journal;
+  req.resume = r->opt->resume;
+  req.interrupt = r->opt->interrupt;
   const gr_sweep_builder_t builder = {gr_sweep_param_build, &param};
   progress_t pr = {r, tag, now()};
   const gr_status st = gr_sweep_run(sys, model, speed ? NULL : &builder, &req, sweep_progress, &pr, out, err);
@@ -554,11 +562,6 @@ static gr_status run_sweep(run_t *r, const gr_system_t *sys, const gr_model_t *m
   if (st == GR_OK && out->resumed_chunks)
     say(r, "sweep %s: %zu of %zu chunks from the journal", tag, out->resumed_chunks, out->n_chunks);
   return st;
-  req.origin = &param;
-  req.dist = r->opt->dist;
-  req.journal = r->journal;
-  req.resume = r->opt->resume;
-  req.interrupt = r->opt->interrupt;
 }
 
 static json_t *bands_json(const gr_sweep_t *sw, bool speed, double *width, double step, gr_error_t *err) {
@@ -587,9 +590,6 @@ static json_t *bands_json(const gr_sweep_t *sw, bool speed, double *width, doubl
   return arr;
 }
 
-static gr_status write_points_csv(const char *path, const gr_sweep_t *sw, bool speed, gr_error_t *err) {
-  char tmp[PATH_BUF + 8];
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
 /* A number of a table, or an empty field where there is none (a failed point, lambda1 not computed). */
 static void csv_number(FILE *f, double v) {
   if (isfinite(v))
@@ -598,6 +598,9 @@ static void csv_number(FILE *f, double v) {
     fputc(',', f);
 }
 
+static gr_status write_points_csv(const char *path, const gr_sweep_t *sw, bool speed, gr_error_t *err) {
+  char tmp[PATH_BUF + 8];
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
   FILE *f = fopen(tmp, "w");
   if (!f)
     return gr_error_add(err, GR_E_IO, "run: %s: %s", tmp, strerror(errno));
@@ -632,6 +635,60 @@ static const char *study_unit(const gr_sweep_spec_t *spec) {
   return end;
 }
 
+static double display_speed_rpm(double value) {
+  return value * RPM;
+}
+
+static double display_identity(double value) {
+  return value;
+}
+
+typedef struct {
+  const run_t *r;
+  const char *name;
+  double scale; /* parameter -> displayed unit */
+} orbit_progress_t;
+
+static int orbit_progress(void *user, const gr_orbit_point_t *pt, const gr_orbit_diagram_t *d) {
+  const orbit_progress_t *p = user;
+  if (d->n_points % 10 == 1)
+    say(p->r, "continuation of sweep %s: %zu orbits, at %.6g (%s, max |multiplier| %.4f)", p->name,
+        d->n_points, pt->p * p->scale, pt->stable ? "stable" : "unstable", pt->max_abs_mu);
+  return 0;
+}
+
+/* The sweep's periodic orbit continued over the sweep's range, with the sweep's parameter. */
+static gr_status continue_sweep(run_t *r, size_t i, gr_error_t *err) {
+  const gr_sweep_spec_t *spec = &r->sys.analyses.sweeps[i];
+  const bool speed = !strcmp(spec->param, "speed") || !strcmp(spec->param, "operating.speed");
+  gr_sweep_param_t param = {.fixed = NULL, .n_fixed = 0};
+  double from = spec->from, to = spec->to, step = spec->step;
+  if (spec->n_values) {
+    from = speed ? spec->values[0] : strtod(spec->values_text[0], NULL);
+    to = speed ? spec->values[spec->n_values - 1] : strtod(spec->values_text[spec->n_values - 1], NULL);
+    step = 0;
+  } else if (!speed) {
+    from = strtod(spec->from_text, NULL);
+    to = strtod(spec->to_text, NULL);
+    step = strtod(spec->step_text, NULL);
+  }
+  if (!speed) {
+    snprintf(param.unit, sizeof param.unit, "%s", study_unit(spec));
+    snprintf(param.study_path, sizeof param.study_path, "%s", r->study_path);
+    snprintf(param.key, sizeof param.key, "%s", spec->param);
+  }
+  const gr_sweep_builder_t builder = {gr_sweep_param_build, &param};
+  const double t0 = now();
+  orbit_progress_t pr = {r, spec->name, speed ? RPM : 1};
+  gr_status st = gr__report_continuation(&r->sys, &r->model, spec, speed ? NULL : &builder, from, to, step,
+                                         orbit_progress, &pr, &r->orbits[i], &r->orbit_period_revs[i], err);
+  r->have_orbits[i] = st == GR_OK;
+  char stage[128];
+  snprintf(stage, sizeof stage, "continuation %s", spec->name);
+  timing(r, stage, t0);
+  return st;
+}
+
 static gr_status sweeps_section(run_t *r, gr_error_t *err) {
   const gr_analyses_t *a = &r->sys.analyses;
   json_t *arr = json_array();
@@ -642,12 +699,15 @@ static gr_status sweeps_section(run_t *r, gr_error_t *err) {
     const double t0 = now();
     gr_status st = run_sweep(r, &r->sys, &r->model, spec, NULL, 0, spec->name, &r->sweeps[i],
                              &r->sweep_step_rpm[i], err);
+    if (st == GR_OK && spec->continuation)
+      st = continue_sweep(r, i, err);
     if (st != GR_OK)
       return st;
     char label[320], base[PATH_BUF], rel[200];
     snprintf(label, sizeof label, "%s", speed ? "driver speed <i>n</i> (rpm)" : spec->param);
-    const gr_sweep_figure_axis_t axis = {label, r->sweep_step_rpm[i], speed,
-                                         speed ? display_speed : display_plain, NULL};
+    const gr_sweep_figure_axis_t axis = {label, r->sweep_step_rpm[i],
+                                         speed, speed ? display_speed : display_plain,
+                                         NULL,  r->have_orbits[i] ? &r->orbits[i] : NULL};
     double orders[3] = {1, 0, 0};
     const char *names[3] = {"1X", "driven 1X", "mesh"};
     size_t n_orders = 1;
@@ -685,6 +745,34 @@ static gr_status sweeps_section(run_t *r, gr_error_t *err) {
     double width = 0;
     json_object_set_new(o, "bands", bands_json(&r->sweeps[i], speed, &width, r->sweep_step_rpm[i], err));
     json_object_set_new(o, "chaotic_width", json_real(width));
+    const double probe_scale = !strcmp(r->sweeps[i].unit, "m") ? 1e6 : 1;
+    json_t *orbits = json_null();
+    if (r->have_orbits[i]) {
+      orbits = gr__report_continuation_json(&r->orbits[i], r->orbit_period_revs[i],
+                                            speed ? display_speed_rpm : display_identity, probe_scale);
+      snprintf(rel, sizeof rel, "data/sweep-%s-orbits.csv", spec->name);
+      snprintf(base, sizeof base, "%s/%s", r->dir, rel);
+      json_object_set_new(orbits, "data", json_string(rel));
+      if ((st = gr__report_continuation_csv(base, &r->orbits[i], speed ? display_speed_rpm : display_identity,
+                                            probe_scale, err)) != GR_OK) {
+        json_decref(orbits);
+        json_decref(o);
+        return st;
+      }
+    }
+    json_object_set_new(o, "continuation", orbits);
+    json_t *failed = json_array();
+    for (size_t k = 0; k < r->sweeps[i].n_points; ++k) {
+      const gr_sweep_point_t *p = &r->sweeps[i].points[k];
+      if (p->status == GR_OK)
+        continue;
+      json_t *fp = json_object();
+      json_object_set_new(fp, "value", json_real(speed ? p->value * RPM : p->value));
+      json_object_set_new(fp, "speed_rpm", json_real(p->speed * RPM));
+      json_object_set_new(fp, "message", json_string(p->message));
+      json_array_append_new(failed, fp);
+    }
+    json_object_set_new(o, "failed_points", failed);
     json_array_append_new(arr, o);
     char stage[128];
     snprintf(stage, sizeof stage, "sweep %s", spec->name);
@@ -912,6 +1000,15 @@ static gr_status criteria_section(run_t *r, gr_run_result_t *res, gr_error_t *er
     case GR_CRITERION_BEARING_CLEARANCE:
       st = gr_criterion_bearing_clearance(sw, c->from, c->to, &out, err);
       break;
+    case GR_CRITERION_NO_PERIOD_DOUBLING: {
+      const size_t k = sw ? (size_t)(sw - r->sweeps) : 0;
+      const gr_sweep_spec_t *spec = &r->sys.analyses.sweeps[k];
+      st = gr_criterion_no_period_doubling(r->have_orbits[k] ? &r->orbits[k] : NULL,
+                                           !strcmp(spec->param, "speed") ||
+                                               !strcmp(spec->param, "operating.speed"),
+                                           c->from, c->to, &out, err);
+      break;
+    }
     default:
       break;
     }
@@ -970,6 +1067,8 @@ static void provenance(run_t *r) {
   json_object_set_new(p, "rtol", json_real(r->sys.solver.rtol));
   json_object_set_new(p, "atol", json_real(r->sys.solver.atol));
   json_object_set_new(p, "machine", json_string(machine));
+  json_object_set_new(p, "mpi_ranks", json_integer(gr_dist_size(r->opt->dist)));
+  json_object_set_new(p, "threads", json_integer(r->opt->jobs));
   char started[64];
   const time_t t = time(NULL);
   strftime(started, sizeof started, "%Y-%m-%dT%H:%M:%SZ", gmtime(&t));
@@ -1062,13 +1161,12 @@ gr_status gr_study_run(const char *study_path, const gr_run_options_t *options, 
   } else {
     snprintf(result->study_dir, sizeof result->study_dir, "%s/%s", options->out_root, r->sys.name);
     snprintf(r->dir, sizeof r->dir, "%s.tmp-%ld", result->study_dir, (long)getpid());
+    snprintf(r->journal, sizeof r->journal, "%s/.%s.journal", options->out_root, r->sys.name);
     r->summary = json_object();
     r->timings = json_array();
     /* Say before the first sweep point, not after an hour, that the run will not fit. */
     st = gr_report_check_budget(&r->sys, options->jobs > 0 ? options->jobs : 1, options->out_root, err);
     if (st == GR_OK)
-  json_object_set_new(p, "mpi_ranks", json_integer(gr_dist_size(r->opt->dist)));
-  json_object_set_new(p, "threads", json_integer(r->opt->jobs));
       st = run_all(r, result, err);
   }
   if (st == GR_OK) {
@@ -1084,7 +1182,11 @@ gr_status gr_study_run(const char *study_path, const gr_run_options_t *options, 
     } else if (had) {
       remove_tree(old);
     }
+    /* The report is in place: the chunks kept for a resume have served. */
+    if (st == GR_OK)
+      remove_tree(r->journal);
   }
+  result->n_failed_points = r->failed_points;
   if (st != GR_OK && r->dir[0])
     remove_tree(r->dir);
   if (st != GR_OK && created_root)
@@ -1092,6 +1194,9 @@ gr_status gr_study_run(const char *study_path, const gr_run_options_t *options, 
   result->wall_seconds = now() - r->started;
   for (size_t i = 0; i < GR_MAX_SWEEPS; ++i)
     gr_sweep_free(&r->sweeps[i]);
+  for (size_t i = 0; i < GR_MAX_SWEEPS; ++i)
+    if (r->have_orbits[i])
+      gr_orbit_diagram_free(&r->orbits[i]);
   if (r->have_campbell)
     gr_campbell_free(&r->campbell);
   json_decref(r->summary);
@@ -1101,8 +1206,3 @@ gr_status gr_study_run(const char *study_path, const gr_run_options_t *options, 
   free(r);
   return st;
 }
-    snprintf(r->journal, sizeof r->journal, "%s/.%s.journal", options->out_root, r->sys.name);
-    /* The report is in place: the chunks kept for a resume have served. */
-    if (st == GR_OK)
-      remove_tree(r->journal);
-  result->n_failed_points = r->failed_points;

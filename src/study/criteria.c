@@ -26,6 +26,8 @@ const char *gr_criterion_kind_name(gr_criterion_kind kind) {
     return "no_contact_loss";
   case GR_CRITERION_BEARING_CLEARANCE:
     return "bearing_clearance_not_exceeded";
+  case GR_CRITERION_NO_PERIOD_DOUBLING:
+    return "no_period_doubling";
   }
   return "unknown";
 }
@@ -611,5 +613,48 @@ gr_status gr_criterion_separation_margin(const gr_campbell_t *campbell, double n
     judge_none(campbell, n_min, n_max, &out[k++]);
   *results = out;
   *n_results = k;
+  return GR_OK;
+}
+
+gr_status gr_criterion_no_period_doubling(const gr_orbit_diagram_t *d, bool speed, double from, double to,
+                                          gr_criterion_result_t *out, gr_error_t *err) {
+  if (!d)
+    return gr_error_add(err, GR_E_INPUT, "no_period_doubling: the sweep has no continuation");
+  memset(out, 0, sizeof *out);
+  out->kind = GR_CRITERION_NO_PERIOD_DOUBLING;
+  char range[64], text[64];
+  if (speed)
+    fmt_range(range, sizeof range, from, to);
+  else
+    snprintf(range, sizeof range, "the sweep's range");
+  snprintf(out->name, sizeof out->name, "no_period_doubling %s", range);
+  size_t n = 0;
+  char list[GR_CRITERION_DETAIL_MAX] = "";
+  for (size_t i = 0; i < d->n_bifs; ++i) {
+    const gr_orbit_bif_t *b = &d->bifs[i];
+    if (b->type != GR_BIF_PERIOD_DOUBLING || (speed && (b->p < from || b->p > to)))
+      continue;
+    if (++n <= LIST_MAX) {
+      if (speed)
+        fmt_speed(text, sizeof text, b->p);
+      else
+        snprintf(text, sizeof text, "%.6g", b->p);
+      append(list, sizeof list, "%s%s (multiplier %.4f, orbit of %zu forcing period%s)", n > 1 ? ", " : "",
+             text, b->mu_re, d->branches[b->branch].periods, d->branches[b->branch].periods == 1 ? "" : "s");
+    }
+  }
+  if (n > LIST_MAX)
+    append(list, sizeof list, " and %zu more", n - LIST_MAX);
+  out->passed = n == 0;
+  out->value = (double)n;
+  out->limit_value = 0;
+  snprintf(out->measured, sizeof out->measured, "%zu", n);
+  snprintf(out->limit, sizeof out->limit, "0");
+  if (out->passed)
+    snprintf(out->detail, sizeof out->detail,
+             "the periodic orbit, continued over %zu points, has no period doubling in %s", d->n_points,
+             range);
+  else
+    snprintf(out->detail, sizeof out->detail, "period doubling in %s at %s", range, list);
   return GR_OK;
 }

@@ -33,6 +33,22 @@ double gr_forcing_period_revs(const gr_system_t *sys, const gr_model_t *model) {
   return (double)period;
 }
 
+double gr_forcing_least_period_revs(const gr_system_t *sys, const gr_model_t *model) {
+  if (model->n_unbalance > 0 || model->n_meshes == 0)
+    return gr_forcing_period_revs(sys, model);
+  /* Only the meshes force: their frequencies are whole orders of the driver speed, so the common
+   * period is 1 / gcd(orders) revolution (one mesh period for a single pair). */
+  long g = 0;
+  for (size_t m = 0; m < model->n_meshes; ++m) {
+    const double order = model->meshes[m].order;
+    const long k = lround(order);
+    if (k <= 0 || fabs(order - (double)k) > 1e-9 * order)
+      return gr_forcing_period_revs(sys, model);
+    g = gcd(g, k);
+  }
+  return 1.0 / (double)g;
+}
+
 bool gr_forcing_is_periodic(const gr_system_t *sys, const gr_model_t *model) {
   (void)sys;
   for (size_t b = 0; b < model->n_bearings; ++b)

@@ -1,6 +1,7 @@
 /* Lyapunov exponents of the gear model: the first-order system, its Jacobian, the switching
  * functions and the rigid-body deflation (include/gearrotor/gear_lyapunov.h). */
 #include "gearrotor/gear_lyapunov.h"
+#include "gear_lyapunov_internal.h"
 #include "gearrotor/simulate.h"
 
 #include "gearrotor/solve.h"
@@ -15,33 +16,7 @@
 /* Eigenvalues of K phi = w^2 M phi below this fraction of the largest are rigid-body modes. */
 static const double RIGID_TOL = 1e-10;
 
-typedef struct {
-  size_t n; /* n_dof */
-  const gr_model_t *model;
-  const gr_forces_t *forces;
-  double *Minv; /* n x n */
-  double *A0;   /* M^-1 K_struct */
-  double *B0;   /* M^-1 (C_struct + W G) */
-  double *C;    /* C_struct + W G */
-  double *R;    /* Phi Phi^T M (NULL: no deflation) */
-  double sigma;
-  double s;     /* velocity scale: y = [x; v / s] */
-  double *J0;   /* 2n x 2n constant part of the Jacobian */
-  size_t *cols; /* DOF whose columns of Kt, Ct may be nonzero */
-  size_t n_cols;
-  double *Phi, *MPhi; /* rigid modes (n x n_rb, M-orthonormal) and M Phi, when deflating */
-  size_t n_rb;
-  double *MinvC, *sub, *prod; /* Minv[:, cols] (n x nc), a tangent block (nc x nc), their product */
-  double *Kt, *Ct, *tmp;      /* n x n workspace */
-  double *f, *w;              /* n workspace */
-  size_t n_mesh_guards;       /* meshes with a guard pair */
-  size_t *mesh_index;         /* mesh of each guard pair */
-  double *mesh_lb;
-  size_t n_bearing_guards; /* bearings with guards */
-  size_t *bearing_index;
-  int *bearing_axes; /* 1: per-axis law (4 guards), 0: radial (1 guard) */
-  double *bearing_c;
-} gl_ctx_t;
+typedef gr__gl_ctx_t gl_ctx_t;
 
 gr_gear_lyap_request_t gr_gear_lyap_request_default(void) {
   gr_gear_lyap_request_t r = {0};
@@ -70,7 +45,7 @@ void gr_gear_lyap_result_free(gr_gear_lyap_result_t *res) {
  * (the lowest flexible natural frequency) keeps the Euclidean norm of a tangent vector of the
  * slowest mode nearly constant over its period, so finite-time estimates carry no log(omega) / T
  * bias from the metric; the exponents are those of [x; v] (a constant similarity). */
-static gr_status gl_rhs(double t, const double *y, double *dy, void *vctx) {
+gr_status gr__gl_rhs(double t, const double *y, double *dy, void *vctx) {
   gl_ctx_t *c = vctx;
   const size_t n = c->n;
   const double *x = y, *u = y + n;
@@ -98,7 +73,7 @@ static gr_status gl_rhs(double t, const double *y, double *dy, void *vctx) {
  * (for s = 1, sigma = 0 the Jacobian of [x; v]). The constant part J0 is copied; Kt and Ct are
  * nonzero only in the columns of the mesh and bearing DOF (the forces depend on those alone), so
  * only those columns get a matrix-vector product M^-1 Kt[:, j]. No allocation. */
-static gr_status gl_jac(double t, const double *y, double *J, void *vctx) {
+gr_status gr__gl_jac(double t, const double *y, double *J, void *vctx) {
   gl_ctx_t *c = vctx;
   const size_t n = c->n, N = 2 * n;
   const double *x = y, *u = y + n;
@@ -132,7 +107,7 @@ static gr_status gl_jac(double t, const double *y, double *J, void *vctx) {
 }
 
 /* The constant part of the Jacobian and the list of state-dependent columns. */
-static void jac_template(gl_ctx_t *c) {
+void gr__gl_jac_template(gl_ctx_t *c) {
   const size_t n = c->n, N = 2 * n;
   double *J = c->J0;
   for (size_t j = 0; j < n; ++j)
@@ -160,7 +135,7 @@ static void jac_template(gl_ctx_t *c) {
     memcpy(c->MinvC + q * n, c->Minv + c->cols[q] * n, n * sizeof *c->MinvC);
 }
 
-static void gl_guard(double t, const double *y, double *g, void *vctx) {
+void gr__gl_guard(double t, const double *y, double *g, void *vctx) {
   gl_ctx_t *c = vctx;
   const size_t n = c->n;
   size_t k = 0;
@@ -186,7 +161,7 @@ static void gl_guard(double t, const double *y, double *g, void *vctx) {
   }
 }
 
-static void ctx_free(gl_ctx_t *c) {
+void gr__gl_ctx_free(gl_ctx_t *c) {
   free(c->Minv);
   free(c->A0);
   free(c->B0);
@@ -230,7 +205,7 @@ static int transient_out(void *user, size_t index, double t, const double *x, co
 
 /* Rigid-body modes Phi (n x n_rb, M-orthonormal) of K phi = w^2 M phi; R = Phi Phi^T M when the
  * rigid subspace is invariant for the tangent dynamics (checked), else R stays NULL. */
-static gr_status rigid_projector(const gr_model_t *model, const double *C, bool deflate, gl_ctx_t *c,
+gr_status gr__gl_rigid_projector(const gr_model_t *model, const double *C, bool deflate, gl_ctx_t *c,
                                  size_t *n_rb_out, gr_error_t *err) {
   const size_t n = model->n_dof;
   double *K = gr_calloc(n * n, sizeof *K, err), *M = gr_calloc(n * n, sizeof *M, err);
@@ -315,7 +290,7 @@ done:
   return st;
 }
 
-static gr_status build_ctx(const gr_model_t *model, const gr_forces_t *forces, double speed,
+gr_status gr__gl_build_ctx(const gr_model_t *model, const gr_forces_t *forces, double speed,
                            const gr_gear_lyap_request_t *req, gl_ctx_t *c, gr_error_t *err) {
   const size_t n = model->n_dof;
   memset(c, 0, sizeof *c);
@@ -415,7 +390,7 @@ gr_status gr_gear_lyapunov(const gr_system_t *sys, const gr_model_t *model, doub
 
   if ((st = gr_forces_create(model, speed, &req->forces, &forces, err)) != GR_OK)
     goto done;
-  if ((st = build_ctx(model, forces, speed, req, &c, err)) != GR_OK)
+  if ((st = gr__gl_build_ctx(model, forces, speed, req, &c, err)) != GR_OK)
     goto done;
 
   /* Stability limit of the in-contact linearisation (the stiffest state of the clearance and
@@ -442,7 +417,7 @@ gr_status gr_gear_lyapunov(const gr_system_t *sys, const gr_model_t *model, doub
   }
 
   {
-    if ((st = rigid_projector(model, c.C, req->deflate_rigid, &c, &res->n_rigid, err)) != GR_OK)
+    if ((st = gr__gl_rigid_projector(model, c.C, req->deflate_rigid, &c, &res->n_rigid, err)) != GR_OK)
       goto done;
     res->velocity_scale = c.s;
     if (c.R) {
@@ -453,7 +428,7 @@ gr_status gr_gear_lyapunov(const gr_system_t *sys, const gr_model_t *model, doub
     }
   }
 
-  jac_template(&c);
+  gr__gl_jac_template(&c);
   y0 = gr_calloc(N, sizeof *y0, err);
   if (!y0) {
     st = GR_E_NOMEM;
@@ -502,9 +477,9 @@ gr_status gr_gear_lyapunov(const gr_system_t *sys, const gr_model_t *model, doub
       y0[n + i] /= c.s;
   }
   const gr_ode_t ode = {.n = N,
-                        .rhs = gl_rhs,
-                        .jac = gl_jac,
-                        .guard = res->n_guards ? gl_guard : NULL,
+                        .rhs = gr__gl_rhs,
+                        .jac = gr__gl_jac,
+                        .guard = res->n_guards ? gr__gl_guard : NULL,
                         .n_guards = res->n_guards,
                         .ctx = &c};
   const gr_lyap_opts_t opt = {.k = k,
@@ -565,7 +540,7 @@ done:
   clock_gettime(CLOCK_MONOTONIC, &w1);
   res->wall_seconds = (double)(w1.tv_sec - w0.tv_sec) + 1e-9 * (double)(w1.tv_nsec - w0.tv_nsec);
   gr_forces_free(forces);
-  ctx_free(&c);
+  gr__gl_ctx_free(&c);
   free(y0);
   free(Clin);
   if (st != GR_OK)

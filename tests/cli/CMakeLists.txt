@@ -31,3 +31,10 @@ add_test(NAME cli_run_catalogue
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_catalogue.sh $<TARGET_FILE:gearrotor-cli> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/run-catalogue)
 set_tests_properties(cli_run_catalogue PROPERTIES TIMEOUT 900 ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
+
+# A sweep with continuation of its periodic orbit through `run`: the period doubling lies inside the
+# sweep step where the brute-force sweep jumps, and the no_period_doubling criterion fails.
+gr_test(test_continuation_run SOURCES test_continuation_run.c LIBS PkgConfig::GR_JANSSON)
+target_compile_definitions(test_continuation_run PRIVATE GR_CLI_PATH="$<TARGET_FILE:gearrotor-cli>")
+add_dependencies(test_continuation_run gearrotor-cli)
+set_tests_properties(test_continuation_run PROPERTIES TIMEOUT 600)

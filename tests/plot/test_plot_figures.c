@@ -104,7 +104,8 @@ static void test_bifurcation(void **state) {
       {rpm_of_r(3.8284), rpm_of_r(3.8568), "P-3", GR_PLOT_STATE_PERIODIC},
       {rpm_of_r(3.8568), rpm_of_r(4.0), "chaotic", GR_PLOT_STATE_CHAOTIC},
   };
-  gr_plot_bifurcation_t d = {x, y, (size_t)BIF_STEPS * BIF_SAMPLES, bands, sizeof bands / sizeof bands[0]};
+  gr_plot_bifurcation_t d = {x,    y, (size_t)BIF_STEPS * BIF_SAMPLES, bands, sizeof bands / sizeof bands[0],
+                             NULL, 0};
   gr_plot_options_t o = options("Bifurcation diagram, pinion centre", "speed <i>n</i> (rpm)",
                                 "<i>x</i><sub>p</sub> at Poincaré section (µm)");
   gr_error_t err;
@@ -348,10 +349,10 @@ static void test_nonfinite_and_empty(void **state) {
   gr_plot_options_t o = options("empty", "x (m)", "y (m)");
   const char *nodata[] = {"no data", "x (m)", NULL};
 
-  gr_plot_bifurcation_t b = {ok, bad, 4, NULL, 0};
+  gr_plot_bifurcation_t b = {ok, bad, 4, NULL, 0, NULL, 0};
   expect_ok(gr_plot_bifurcation(&b, &o, fx_path("nan_bif"), &err), &err);
   check_figure("nan_bif", W, H, nodata);
-  gr_plot_bifurcation_t b0 = {NULL, NULL, 0, NULL, 0};
+  gr_plot_bifurcation_t b0 = {NULL, NULL, 0, NULL, 0, NULL, 0};
   expect_ok(gr_plot_bifurcation(&b0, &o, fx_path("empty_bif"), &err), &err);
   check_figure("empty_bif", W, H, nodata);
 
@@ -451,7 +452,7 @@ static void test_deterministic(void **state) {
          *y = malloc(sizeof(double) * BIF_STEPS * BIF_SAMPLES);
   logistic_sweep(x, y);
   const gr_plot_band_t band = {1000, 2000, "period-1", GR_PLOT_STATE_PERIODIC};
-  gr_plot_bifurcation_t d = {x, y, (size_t)BIF_STEPS * BIF_SAMPLES, &band, 1};
+  gr_plot_bifurcation_t d = {x, y, (size_t)BIF_STEPS * BIF_SAMPLES, &band, 1, NULL, 0};
   gr_plot_options_t o = options("same", "speed (rpm)", "x (µm)");
   gr_error_t err;
   gr_error_init(&err);

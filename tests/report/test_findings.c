@@ -54,6 +54,26 @@ static void test_departures_listed_worst_first(void **state) {
   json_decref(s);
 }
 
+/* The continuation's bifurcations are named with their kind, place and multiplier. */
+static void test_continuation_bifurcations_named(void **state) {
+  (void)state;
+  json_t *s = summary_with_sweep(json_pack("[o]", band(5200, 5500, "period-1", 13.7)), 0);
+  json_t *sw = json_array_get(json_object_get(s, "sweeps"), 0);
+  json_object_set_new(sw, "continuation",
+                      json_pack("{s:[{s:s, s:f, s:f, s:f}]}", "bifurcations", "type", "period-doubling",
+                                "value", 5323.4, "multiplier_re", -1.0, "multiplier_im", 0.0));
+  json_t *f = gr__report_findings(s);
+  assert_non_null(
+      strstr(finding(f, 0),
+             "Continuation of the periodic orbit finds period-doubling at 5323 rpm (multiplier -1.000)."));
+  json_decref(f);
+  json_object_set_new(sw, "continuation", json_pack("{s:[]}", "bifurcations"));
+  f = gr__report_findings(s);
+  assert_non_null(strstr(finding(f, 0), "stays stable with no bifurcation"));
+  json_decref(f);
+  json_decref(s);
+}
+
 static void test_comparison_states_width_change_and_rms(void **state) {
   (void)state;
   json_t *rows =
@@ -94,6 +114,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_single_band_reads_throughout),
       cmocka_unit_test(test_departures_listed_worst_first),
+      cmocka_unit_test(test_continuation_bifurcations_named),
       cmocka_unit_test(test_comparison_states_width_change_and_rms),
       cmocka_unit_test(test_failed_criteria_and_critical_speeds_named),
   };

@@ -1,0 +1,64 @@
+/* gearrotor study: periodic orbits of the gear model (the adapter between the gear model and the
+ * generic orbit module, include/gearrotor/orbit.h).
+ *
+ * The flow is the first-order form of gear_lyapunov.h (state y = [x; v / s], s the lowest flexible
+ * natural frequency, the same for every parameter value; rigid-body modes deflated so that the free
+ * drivetrain rotation, an exact multiplier +1, does not make the shooting Jacobian singular), over
+ * one least period of the forcing, T = P_revs 2 pi / omega, by RK4 at a fixed step with the
+ * variational equations and splits at the clearance and backlash switches. P_revs is
+ * gr_forcing_least_period_revs: one mesh period (1/z1 revolution) without unbalance.
+ *
+ * The parameter is the driver speed (rad/s) or a study value set through a sweep builder
+ * (gr_sweep_param_build) at a fixed speed; the number of DOF must not change with it.
+ */
+#ifndef GEARROTOR_GEAR_ORBIT_H
+#define GEARROTOR_GEAR_ORBIT_H
+
+#include "gearrotor/core.h"
+#include "gearrotor/forces.h"
+#include "gearrotor/model.h"
+#include "gearrotor/orbit.h"
+#include "gearrotor/sweep.h"
+#include "gearrotor/system.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct {
+  const gr_sweep_builder_t *builder; /* NULL: the parameter is the driver speed (rad/s) */
+  double speed;                      /* rad/s, the fixed speed when builder is set (0: the study's) */
+  double h;                          /* RK4 step, s (0: 5e-6); refused above the stability limit */
+  gr_forces_options_t forces;        /* which forces act (default all) */
+  char probe[96];                    /* recorded at each orbit's Poincare point ("" : mesh.dte) */
+} gr_gear_orbit_opts_t;
+
+gr_gear_orbit_opts_t gr_gear_orbit_opts_default(void);
+
+typedef struct gr_gear_orbit gr_gear_orbit_t;
+
+/* The adapter for sys and model (kept by reference; with a builder they give the probe and the
+ * defaults, and each parameter value's model comes from the builder). An error when the forcing is
+ * not periodic (ball bearings) or the step is beyond the RK4 stability limit. */
+gr_status gr_gear_orbit_create(const gr_system_t *sys, const gr_model_t *model,
+                               const gr_gear_orbit_opts_t *opt, gr_gear_orbit_t **out, gr_error_t *err);
+void gr_gear_orbit_free(gr_gear_orbit_t *g);
+
+/* The orbit problem (flow, probe, scales; valid while g lives). The scales are set by
+ * gr_gear_orbit_start. */
+const gr_orbit_problem_t *gr_gear_orbit_problem(gr_gear_orbit_t *g);
+
+/* Least forcing period in driver revolutions, and in seconds at parameter p. */
+double gr_gear_orbit_period_revs(const gr_gear_orbit_t *g);
+double gr_gear_orbit_period(const gr_gear_orbit_t *g, double p);
+
+/* A start for the shooting at p: the time response from the static equilibrium after transient_revs
+ * driver revolutions (a whole number of forcing periods), in the orbit state (2 n_dof entries,
+ * y_out). Also sets the problem's state scales from it. */
+gr_status gr_gear_orbit_start(gr_gear_orbit_t *g, double p, double transient_revs, double *y_out,
+                              gr_error_t *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,429 @@
+#include "cli.h"
+#include "gearrotor/gear_orbit.h"
+#include "gearrotor/orbit.h"
+#include "gearrotor/sweep.h"
+
+#include <errno.h>
+#include <jansson.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+const char gr_cli_continue_help[] =
+    "Usage: gearrotor continue FILE --param KEY --from A --to B [--periods N] [--step S] [--max-step S]\n"
+    "                          [--set KEY=VALUE ...] [--probe NAME] [--transient-revs N] [--dt S]\n"
+    "                          [--max-points N] [--tol X] [--no-switch] [--json]\n"
+    "\n"
+    "Periodic orbits of the gear model and where they lose stability. A sweep shows what the machine\n"
+    "settles to; this follows one periodic orbit, stable or not, from A to B and says at which value and\n"
+    "how it bifurcates. The orbit is found by shooting (Newton, KINSOL) from the time response after\n"
+    "--transient-revs at A, then continued by pseudo-arclength (so it passes folds). At every point the\n"
+    "Floquet multipliers mu (eigenvalues of the monodromy matrix) give the stability: stable when all\n"
+    "|mu| < 1. Where a multiplier leaves the unit circle the point is located and named:\n"
+    "  fold             mu = +1: the orbit turns back; a jump to another solution follows\n"
+    "  period-doubling  mu = -1: a period-2N orbit is born (sub-harmonic 1/2 in the spectrum); it is\n"
+    "                   followed as a new branch unless --no-switch\n"
+    "  neimark-sacker   a complex pair crosses |mu| = 1: a torus, quasi-periodic motion\n"
+    "The forcing period is the least one (one mesh period without unbalance); ball bearings have none\n"
+    "and are refused. Details and formulas: docs/continuation.md.\n"
+    "\n"
+    "Options:\n"
+    "  --param KEY         'speed', or a numeric study key as 'gearrotor sweep --param' takes it\n"
+    "                      (meshes.mesh.backlash, ...; the speed is then the study's)\n"
+    "  --from A, --to B    the interval, continued from A towards B; values with a unit or bare numbers\n"
+    "                      in the study's unit for KEY (rpm for speed)\n"
+    "  --periods N         orbit of N forcing periods (default 1)\n"
+    "  --step S            first continuation step, in KEY's unit (default (B - A) / 50); the step\n"
+    "                      grows after easy Newton corrections and halves after hard or failed ones\n"
+    "  --max-step S        largest step (default 8 x --step)\n"
+    "  --set KEY=VALUE     change a study value (repeatable)\n"
+    "  --probe NAME        scalar recorded per orbit at its Poincare point (default mesh.dte)\n"
+    "  --transient-revs N  revolutions of time response before shooting (default: the study's)\n"
+    "  --dt S              RK4 step of the orbit flow, s (default 5e-6; below the stability limit)\n"
+    "  --max-points N      per branch (default 200)\n"
+    "  --tol X             Newton tolerance on the scaled residual (default 1e-9)\n"
+    "  --no-switch         do not follow period-doubled branches\n"
+    "  --json              print the branches and bifurcations as JSON\n"
+    "\n"
+    "Output: a table of branch points (value, periods, stable, max |mu|, probe) and a table of\n"
+    "bifurcations (value, type, critical multiplier). Exit 0, 2 bad input, 3 no orbit at A.\n"
+    "\n"
+    "Examples:\n"
+    "  gearrotor continue examples/quick-review.yaml --param speed --from 2000 --to 8000\n"
+    "  gearrotor continue examples/quick-review.yaml --param speed --from 5000 --to 6000 --step 20 \\\n"
+    "      --set 'meshes.mesh.transmission_error={harmonics: [{cos: 10 um, sin: 0 um}]}' --json\n";
+
+#define MAX_SETS 32
+
+typedef struct {
+  const char *file, *param, *from_text, *to_text, *step_text, *max_step_text, *probe;
+  double transient, dt, tol;
+  bool have_transient, json, no_switch;
+  long periods, max_points;
+  gr_config_override_t set[MAX_SETS];
+  size_t n_set;
+  char set_text[MAX_SETS][512];
+} cont_args_t;
+
+static bool positive(const char *opt, const char *val, double *out, bool allow_zero) {
+  char *end = NULL;
+  errno = 0;
+  const double v = strtod(val, &end);
+  if (end == val || *end || errno || !isfinite(v) || v < 0 || (!allow_zero && v == 0)) {
+    gr_cli_usage_error("continue", "%s: '%s': expected a number %s", opt, val, allow_zero ? ">= 0" : "> 0");
+    return false;
+  }
+  *out = v;
+  return true;
+}
+
+static int parse(int argc, char **argv, cont_args_t *a) {
+  memset(a, 0, sizeof *a);
+  a->periods = 1;
+  for (int i = 1; i < argc; ++i) {
+    const char *arg = argv[i];
+    if (gr_cli_is_help(arg)) {
+      fputs(gr_cli_continue_help, stdout);
+      return -1;
+    }
+    if (!strcmp(arg, "--json") || !strcmp(arg, "--no-switch")) {
+      *(arg[2] == 'j' ? &a->json : &a->no_switch) = true;
+      continue;
+    }
+    if (arg[0] == '-' && arg[1]) {
+      if (i + 1 >= argc)
+        return gr_cli_usage_error("continue", "%s needs a value", arg);
+      const char *val = argv[++i];
+      bool ok = true;
+      if (!strcmp(arg, "--param"))
+        a->param = val;
+      else if (!strcmp(arg, "--from"))
+        a->from_text = val;
+      else if (!strcmp(arg, "--to"))
+        a->to_text = val;
+      else if (!strcmp(arg, "--step"))
+        a->step_text = val;
+      else if (!strcmp(arg, "--max-step"))
+        a->max_step_text = val;
+      else if (!strcmp(arg, "--probe"))
+        a->probe = val;
+      else if (!strcmp(arg, "--periods"))
+        ok = gr_cli_parse_count(arg, val, 1, 64, &a->periods);
+      else if (!strcmp(arg, "--max-points"))
+        ok = gr_cli_parse_count(arg, val, 2, 100000, &a->max_points);
+      else if (!strcmp(arg, "--transient-revs"))
+        ok = a->have_transient = positive(arg, val, &a->transient, true);
+      else if (!strcmp(arg, "--dt"))
+        ok = positive(arg, val, &a->dt, false);
+      else if (!strcmp(arg, "--tol"))
+        ok = positive(arg, val, &a->tol, false);
+      else if (!strcmp(arg, "--set")) {
+        if (a->n_set >= MAX_SETS)
+          return gr_cli_usage_error("continue", "--set: at most %d settings", MAX_SETS);
+        ok = gr_cli_parse_set("continue", arg, val, a->set_text[a->n_set], sizeof a->set_text[a->n_set],
+                              &a->set[a->n_set]);
+        a->n_set += ok;
+      } else
+        return gr_cli_usage_error("continue", "unknown option '%s'", arg);
+      if (!ok)
+        return GR_EXIT_USAGE;
+    } else if (!a->file) {
+      a->file = arg;
+    } else {
+      return gr_cli_usage_error("continue", "more than one study file");
+    }
+  }
+  if (!a->file)
+    return gr_cli_usage_error("continue", "expected a study file");
+  if (!a->param || !a->param[0])
+    return gr_cli_usage_error("continue",
+                              "--param is required: 'speed' or a study key such as meshes.mesh.backlash");
+  if (!a->from_text || !a->to_text)
+    return gr_cli_usage_error("continue", "--from and --to are required");
+  return 0;
+}
+
+static bool is_speed(const char *param) {
+  return !strcmp(param, "speed") || !strcmp(param, "operating.speed");
+}
+
+/* "20", "20 um": the number and the unit after it. */
+static bool split_value(const char *opt, const char *text, double *v, char *unit, size_t len) {
+  char *end = NULL;
+  errno = 0;
+  *v = strtod(text, &end);
+  if (end == text || errno || !isfinite(*v)) {
+    gr_cli_usage_error("continue", "%s: '%s': expected a number, optionally with a unit ('20 um')", opt,
+                       text);
+    return false;
+  }
+  while (*end == ' ')
+    ++end;
+  snprintf(unit, len, "%s", end);
+  return true;
+}
+
+/* The unit the study writes after the number of a key ("40 um" -> "um"). */
+static void study_unit(const char *file, const char *keys, char *unit, size_t len) {
+  char text[256], key[256];
+  snprintf(key, sizeof key, "%.*s", (int)strcspn(keys, ","), keys);
+  gr_error_t err;
+  gr_error_init(&err);
+  unit[0] = '\0';
+  if (gr_config_lookup(file, key, text, sizeof text, &err) != GR_OK)
+    return;
+  char *end = NULL;
+  (void)strtod(text, &end);
+  if (end == text)
+    return;
+  while (*end == ' ')
+    ++end;
+  snprintf(unit, len, "%s", end);
+}
+
+typedef struct {
+  bool speed;
+  char unit[32];
+  double from, to, step, max_step; /* rad/s for speed, else in unit; step 0: default */
+} range_t;
+
+static int parse_range(const cont_args_t *a, range_t *r) {
+  memset(r, 0, sizeof *r);
+  r->speed = is_speed(a->param);
+  const char *texts[4] = {a->from_text, a->to_text, a->step_text, a->max_step_text};
+  const char *opts[4] = {"--from", "--to", "--step", "--max-step"};
+  double v[4] = {0, 0, 0, 0};
+  char units[4][32] = {"", "", "", ""};
+  for (int k = 0; k < 4; ++k) {
+    if (!texts[k])
+      continue;
+    if (r->speed ? !gr_cli_parse_speed(opts[k], texts[k], &v[k])
+                 : !split_value(opts[k], texts[k], &v[k], units[k], sizeof units[k]))
+      return GR_EXIT_USAGE;
+  }
+  if (r->speed) {
+    snprintf(r->unit, sizeof r->unit, "rpm");
+    if (!(v[0] > 0) || !(v[1] > 0))
+      return gr_cli_usage_error("continue", "speeds must be positive");
+  } else {
+    const char *given = "";
+    for (int k = 0; k < 4; ++k) {
+      if (units[k][0] && given[0] && strcmp(units[k], given) != 0)
+        return gr_cli_usage_error("continue", "%s uses unit '%s', another option '%s'", opts[k], units[k],
+                                  given);
+      if (units[k][0])
+        given = units[k];
+    }
+    if (given[0])
+      snprintf(r->unit, sizeof r->unit, "%.31s", given);
+    else
+      study_unit(a->file, a->param, r->unit, sizeof r->unit);
+  }
+  r->from = v[0];
+  r->to = v[1];
+  r->step = fabs(v[2]);
+  r->max_step = fabs(v[3]);
+  if (r->from == r->to)
+    return gr_cli_usage_error("continue", "--from and --to must differ");
+  return 0;
+}
+
+static double shown(const range_t *r, double p) {
+  return r->speed ? p * GR_RPM_PER_RAD_S : p;
+}
+
+typedef struct {
+  const range_t *range;
+  struct timespec t0;
+  size_t points;
+} progress_t;
+
+static int progress(void *user, const gr_orbit_point_t *pt, const gr_orbit_diagram_t *d) {
+  progress_t *pr = user;
+  struct timespec t1;
+  clock_gettime(CLOCK_MONOTONIC, &t1);
+  const double el = (double)(t1.tv_sec - pr->t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - pr->t0.tv_nsec);
+  ++pr->points;
+  fprintf(stderr,
+          "continue: branch %zu (N = %zu)  %.6g %s  %s  max|mu| %.4f  %zu Newton it  (%zu bifs, %.1f s)\n",
+          pt->branch, pt->periods, shown(pr->range, pt->p), pr->range->unit,
+          pt->stable ? "stable" : "unstable", pt->max_abs_mu, pt->iterations, d->n_bifs, el);
+  return 0;
+}
+
+/* Values in metres are shown in um, as in the sweep tables. */
+static double probe_shown(const char *unit, double v) {
+  return strcmp(unit, "m") == 0 ? v * 1e6 : v;
+}
+
+static void print_tables(const range_t *r, const char *probe, const char *punit,
+                         const gr_orbit_diagram_t *d) {
+  const char *pu = strcmp(punit, "m") == 0 ? "um" : punit;
+  printf("Branch points\n%6s %3s %16s %8s %10s %14s\n", "branch", "N", r->unit, "stable", "max|mu|", probe);
+  for (size_t i = 0; i < d->n_points; ++i) {
+    const gr_orbit_point_t *p = &d->points[i];
+    printf("%6zu %3zu %16.8g %8s %10.6f %14.6g\n", p->branch, p->periods, shown(r, p->p),
+           p->stable ? "yes" : "no", p->max_abs_mu, p->probes ? probe_shown(punit, p->probes[0]) : NAN);
+  }
+  printf("(probe in %s)\n\nBifurcations\n", pu);
+  if (!d->n_bifs)
+    printf("none in the interval\n");
+  else
+    printf("%16s %16s %22s %6s %8s\n", r->unit, "type", "multiplier", "branch", "located");
+  for (size_t i = 0; i < d->n_bifs; ++i) {
+    const gr_orbit_bif_t *b = &d->bifs[i];
+    char mu[48];
+    snprintf(mu, sizeof mu, "%.6f%+.6fi", b->mu_re, b->mu_im);
+    printf("%16.8g %16s %22s %6zu %8s\n", shown(r, b->p), gr_bif_type_name(b->type), mu, b->branch,
+           b->refined ? "yes" : "bracket");
+  }
+  printf("\nStopped: %s\n", d->stop_reason);
+}
+
+static json_t *json_number(double v) {
+  return isfinite(v) ? json_real(v) : json_null();
+}
+
+static void print_json(const cont_args_t *a, const range_t *r, const char *probe, const char *punit,
+                       double period_revs, const gr_orbit_diagram_t *d) {
+  json_t *root = json_object();
+  json_object_set_new(root, "param", json_string(a->param));
+  json_object_set_new(root, "unit", json_string(r->unit));
+  json_object_set_new(root, "probe", json_string(probe));
+  json_object_set_new(root, "probe_unit", json_string(punit));
+  json_object_set_new(root, "forcing_period_revs", json_real(period_revs));
+  json_t *br = json_array();
+  for (size_t i = 0; i < d->n_branches; ++i) {
+    json_t *b = json_object();
+    json_object_set_new(b, "periods", json_integer((json_int_t)d->branches[i].periods));
+    json_object_set_new(b, "parent_bifurcation",
+                        d->branches[i].parent_bif == SIZE_MAX
+                            ? json_null()
+                            : json_integer((json_int_t)d->branches[i].parent_bif));
+    json_object_set_new(b, "points", json_integer((json_int_t)d->branches[i].count));
+    json_array_append_new(br, b);
+  }
+  json_object_set_new(root, "branches", br);
+  json_t *pts = json_array();
+  for (size_t i = 0; i < d->n_points; ++i) {
+    const gr_orbit_point_t *p = &d->points[i];
+    json_t *o = json_object();
+    json_object_set_new(o, "branch", json_integer((json_int_t)p->branch));
+    json_object_set_new(o, "periods", json_integer((json_int_t)p->periods));
+    json_object_set_new(o, "value", json_real(shown(r, p->p)));
+    json_object_set_new(o, "stable", json_boolean(p->stable));
+    json_object_set_new(o, "max_abs_mu", json_real(p->max_abs_mu));
+    json_object_set_new(o, "probe", p->probes ? json_number(p->probes[0]) : json_null());
+    json_object_set_new(o, "residual", json_real(p->residual));
+    json_object_set_new(o, "newton_iterations", json_integer((json_int_t)p->iterations));
+    json_t *mu = json_array();
+    for (size_t k = 0; k < p->n && k < 6; ++k) {
+      json_t *z = json_array();
+      json_array_append_new(z, json_real(p->mu_re[k]));
+      json_array_append_new(z, json_real(p->mu_im[k]));
+      json_array_append_new(mu, z);
+    }
+    json_object_set_new(o, "multipliers", mu);
+    json_array_append_new(pts, o);
+  }
+  json_object_set_new(root, "points", pts);
+  json_t *bifs = json_array();
+  for (size_t i = 0; i < d->n_bifs; ++i) {
+    const gr_orbit_bif_t *b = &d->bifs[i];
+    json_t *o = json_object();
+    json_object_set_new(o, "type", json_string(gr_bif_type_name(b->type)));
+    json_object_set_new(o, "value", json_real(shown(r, b->p)));
+    json_object_set_new(o, "bracket", json_pack("[f,f]", shown(r, b->p_lo), shown(r, b->p_hi)));
+    json_object_set_new(o, "multiplier", json_pack("[f,f]", b->mu_re, b->mu_im));
+    json_object_set_new(o, "branch", json_integer((json_int_t)b->branch));
+    json_object_set_new(o, "located", json_boolean(b->refined));
+    json_array_append_new(bifs, o);
+  }
+  json_object_set_new(root, "bifurcations", bifs);
+  json_object_set_new(root, "stop_reason", json_string(d->stop_reason));
+  json_dumpf(root, stdout, JSON_INDENT(2) | JSON_REAL_PRECISION(10));
+  fputc('\n', stdout);
+  json_decref(root);
+}
+
+int gr_cli_continue(int argc, char **argv) {
+  cont_args_t a;
+  int rc = parse(argc, argv, &a);
+  if (rc)
+    return rc < 0 ? 0 : rc;
+  range_t r;
+  if ((rc = parse_range(&a, &r)) != 0)
+    return rc;
+  gr_system_t sys;
+  gr_model_t model;
+  if ((rc = gr_cli_load_with(a.file, a.set, a.n_set, &sys, &model)) != 0)
+    return rc;
+  gr_error_t err;
+  gr_error_init(&err);
+  gr_sweep_param_t sp;
+  memset(&sp, 0, sizeof sp);
+  snprintf(sp.study_path, sizeof sp.study_path, "%s", a.file);
+  snprintf(sp.key, sizeof sp.key, "%s", a.param);
+  snprintf(sp.unit, sizeof sp.unit, "%s", r.unit);
+  sp.fixed = a.set;
+  sp.n_fixed = a.n_set;
+  const gr_sweep_builder_t builder = {gr_sweep_param_build, &sp};
+  gr_gear_orbit_opts_t go = gr_gear_orbit_opts_default();
+  if (!r.speed)
+    go.builder = &builder;
+  if (a.dt > 0)
+    go.h = a.dt;
+  if (a.probe)
+    snprintf(go.probe, sizeof go.probe, "%s", a.probe);
+  gr_gear_orbit_t *g = NULL;
+  gr_orbit_diagram_t d;
+  memset(&d, 0, sizeof d);
+  double *y = NULL;
+  gr_status st = gr_gear_orbit_create(&sys, &model, &go, &g, &err);
+  if (st == GR_OK && !(y = gr_calloc(2 * model.n_dof, sizeof *y, &err)))
+    st = GR_E_NOMEM;
+  const double transient = a.have_transient ? a.transient : sys.simulate.transient_revs;
+  if (st == GR_OK)
+    st = gr_gear_orbit_start(g, r.from, transient, y, &err);
+  if (st == GR_OK) {
+    gr_orbit_problem_t pb = *gr_gear_orbit_problem(g);
+    pb.p_scale = fabs(r.to - r.from);
+    gr_orbit_cont_opts_t o = gr_orbit_cont_opts_default(r.from, r.to);
+    o.periods = (size_t)a.periods;
+    o.ds = (r.step > 0 ? r.step : pb.p_scale / 50) / pb.p_scale;
+    if (r.max_step > 0)
+      o.ds_max = r.max_step / pb.p_scale;
+    o.max_points = (size_t)a.max_points;
+    o.newton.tol = a.tol;
+    o.switch_doubling = !a.no_switch;
+    progress_t pr = {.range = &r};
+    clock_gettime(CLOCK_MONOTONIC, &pr.t0);
+    st = gr_orbit_continue(&pb, y, &o, progress, &pr, &d, &err);
+    if (st == GR_OK) {
+      struct timespec t1;
+      clock_gettime(CLOCK_MONOTONIC, &t1);
+      const double el = (double)(t1.tv_sec - pr.t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - pr.t0.tv_nsec);
+      fprintf(stderr, "continue: %zu points, %zu corrector steps (%zu failed), %.2f s per step\n", d.n_points,
+              d.n_steps, d.n_failed_steps, d.n_steps ? el / (double)d.n_steps : 0.0);
+      gr_probe_t probe;
+      gr_error_t perr;
+      gr_error_init(&perr);
+      const char *pname = a.probe ? a.probe : "mesh.dte";
+      const char *punit = gr_probe_lookup(&sys, &model, pname, &probe, &perr) == GR_OK ? probe.unit : "";
+      if (a.json)
+        print_json(&a, &r, pname, punit, gr_gear_orbit_period_revs(g), &d);
+      else
+        print_tables(&r, pname, punit, &d);
+    }
+  }
+  if (st != GR_OK)
+    gr_cli_report(&err);
+  gr_orbit_diagram_free(&d);
+  free(y);
+  gr_gear_orbit_free(g);
+  gr_model_free(&model);
+  gr_system_free(&sys);
+  return st == GR_OK ? 0 : gr_status_exit_code(st);
+}

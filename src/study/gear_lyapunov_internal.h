@@ -1,0 +1,52 @@
+/* The first-order gear model of gear_lyapunov.c, shared with the periodic-orbit adapter
+ * (gear_orbit.c): state y = [x; v / s], its right-hand side, Jacobian, switching functions and the
+ * rigid-body deflation (include/gearrotor/gear_lyapunov.h describes them). */
+#ifndef GR_GEAR_LYAPUNOV_INTERNAL_H
+#define GR_GEAR_LYAPUNOV_INTERNAL_H
+
+#include "gearrotor/gear_lyapunov.h"
+
+typedef struct {
+  size_t n; /* n_dof */
+  const gr_model_t *model;
+  const gr_forces_t *forces;
+  double *Minv; /* n x n */
+  double *A0;   /* M^-1 K_struct */
+  double *B0;   /* M^-1 (C_struct + W G) */
+  double *C;    /* C_struct + W G */
+  double *R;    /* Phi Phi^T M (NULL: no deflation) */
+  double sigma;
+  double s;     /* velocity scale: y = [x; v / s] */
+  double *J0;   /* 2n x 2n constant part of the Jacobian */
+  size_t *cols; /* DOF whose columns of Kt, Ct may be nonzero */
+  size_t n_cols;
+  double *Phi, *MPhi; /* rigid modes (n x n_rb, M-orthonormal) and M Phi, when deflating */
+  size_t n_rb;
+  double *MinvC, *sub, *prod; /* Minv[:, cols] (n x nc), a tangent block (nc x nc), their product */
+  double *Kt, *Ct, *tmp;      /* n x n workspace */
+  double *f, *w;              /* n workspace */
+  size_t n_mesh_guards;       /* meshes with a guard pair */
+  size_t *mesh_index;         /* mesh of each guard pair */
+  double *mesh_lb;
+  size_t n_bearing_guards; /* bearings with guards */
+  size_t *bearing_index;
+  int *bearing_axes; /* 1: per-axis law (4 guards), 0: radial (1 guard) */
+  double *bearing_c;
+} gr__gl_ctx_t;
+
+/* Allocates the context and fills M^-1, C = C_struct + speed G, the constant blocks and the guards
+ * of the nonlinear laws req->forces switches on. */
+gr_status gr__gl_build_ctx(const gr_model_t *model, const gr_forces_t *forces, double speed,
+                           const gr_gear_lyap_request_t *req, gr__gl_ctx_t *c, gr_error_t *err);
+/* Rigid-body modes; sets the velocity scale c->s, and c->R (the projector) when deflating is
+ * possible and asked for (the caller then sets c->sigma). */
+gr_status gr__gl_rigid_projector(const gr_model_t *model, const double *C, bool deflate, gr__gl_ctx_t *c,
+                                 size_t *n_rb_out, gr_error_t *err);
+/* The constant part of the Jacobian (after s, R and sigma are set). */
+void gr__gl_jac_template(gr__gl_ctx_t *c);
+gr_status gr__gl_rhs(double t, const double *y, double *dy, void *vctx);
+gr_status gr__gl_jac(double t, const double *y, double *J, void *vctx);
+void gr__gl_guard(double t, const double *y, double *g, void *vctx);
+void gr__gl_ctx_free(gr__gl_ctx_t *c);
+
+#endif

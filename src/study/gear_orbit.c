@@ -1,0 +1,313 @@
+/* Periodic orbits of the gear model: the flow over one forcing period with its monodromy, for the
+ * orbit module (include/gearrotor/gear_orbit.h). */
+#include "gearrotor/gear_orbit.h"
+#include "gear_lyapunov_internal.h"
+#include "gearrotor/simulate.h"
+#include "gearrotor/solve.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct gr_gear_orbit {
+  const gr_system_t *sys;
+  const gr_model_t *model;
+  gr_gear_orbit_opts_t o;
+  size_t n_dof;
+  double period_revs;
+  double s0; /* velocity scale fixed at the first build, so the state means the same at every p */
+  gr_probe_t probe;
+  gr_orbit_problem_t pb;
+  double *scale; /* 2 n_dof */
+  /* The model at the cached parameter value. */
+  bool have;
+  double p;
+  bool built; /* csys and cmodel are the builder's */
+  gr_system_t csys;
+  gr_model_t cmodel;
+  const gr_system_t *cur_sys;
+  const gr_model_t *cur_model;
+  double speed;
+  gr_forces_t *forces;
+  gr__gl_ctx_t c;
+  size_t n_guards;
+};
+
+gr_gear_orbit_opts_t gr_gear_orbit_opts_default(void) {
+  gr_gear_orbit_opts_t o;
+  memset(&o, 0, sizeof o);
+  o.h = 5e-6;
+  o.forces = gr_forces_options_default();
+  return o;
+}
+
+static void release(gr_gear_orbit_t *g) {
+  gr__gl_ctx_free(&g->c);
+  memset(&g->c, 0, sizeof g->c);
+  gr_forces_free(g->forces);
+  g->forces = NULL;
+  if (g->built) {
+    gr_model_free(&g->cmodel);
+    gr_system_free(&g->csys);
+    g->built = false;
+  }
+  g->have = false;
+}
+
+void gr_gear_orbit_free(gr_gear_orbit_t *g) {
+  if (!g)
+    return;
+  release(g);
+  free(g->scale);
+  free(g);
+}
+
+/* The RK4 limit of the in-contact linearisation, as gr_gear_lyapunov checks it. */
+static gr_status check_step(const gr_gear_orbit_t *g, gr_error_t *err) {
+  const gr_model_t *m = g->cur_model;
+  const size_t n = m->n_dof;
+  double *Clin = gr_calloc(n * n, sizeof *Clin, err);
+  if (!Clin)
+    return GR_E_NOMEM;
+  for (size_t i = 0; i < n * n; ++i)
+    Clin[i] = g->c.C[i] + m->C[i] - m->C_struct[i];
+  const gr_ode2_t lin = {.n = n, .M = m->M, .C = Clin, .K = m->K};
+  double h_max = 0, w_max = 0;
+  gr_status st = gr_stability_limit(&lin, GR_SOLVER_RK4, &h_max, &w_max, err);
+  free(Clin);
+  if (st == GR_OK && g->o.h > h_max)
+    st =
+        gr_error_add(err, GR_E_INPUT,
+                     "gear orbit: step %g s exceeds the RK4 stability limit %g s of this model (highest mode "
+                     "%g Hz); use a step below it or a coarser mesh",
+                     g->o.h, h_max, w_max / (2 * GR_PI));
+  return st;
+}
+
+/* The model, forces and first-order context at parameter value p. */
+static gr_status ensure(gr_gear_orbit_t *g, double p, gr_error_t *err) {
+  if (g->have && g->p == p)
+    return GR_OK;
+  release(g);
+  gr_status st = GR_OK;
+  if (g->o.builder) {
+    if ((st = g->o.builder->build(g->o.builder->user, p, &g->csys, &g->cmodel, err)) != GR_OK)
+      return st;
+    g->built = true;
+    g->cur_sys = &g->csys;
+    g->cur_model = &g->cmodel;
+    g->speed = g->o.speed;
+    if (g->cmodel.n_dof != g->n_dof) {
+      st = gr_error_add(err, GR_E_INPUT,
+                        "gear orbit: the model has %zu DOF at parameter %.9g, %zu at the start; a parameter "
+                        "that changes the mesh cannot be continued",
+                        g->cmodel.n_dof, p, g->n_dof);
+      release(g);
+      return st;
+    }
+  } else {
+    g->cur_sys = g->sys;
+    g->cur_model = g->model;
+    g->speed = p;
+  }
+  if (!(g->speed > 0) || !isfinite(g->speed)) {
+    st = gr_error_add(err, GR_E_INPUT, "gear orbit: the speed must be positive (got %g rad/s)", g->speed);
+    release(g);
+    return st;
+  }
+  gr_gear_lyap_request_t req = gr_gear_lyap_request_default();
+  req.forces = g->o.forces;
+  size_t n_rb = 0;
+  if ((st = gr_forces_create(g->cur_model, g->speed, &g->o.forces, &g->forces, err)) != GR_OK ||
+      (st = gr__gl_build_ctx(g->cur_model, g->forces, g->speed, &req, &g->c, err)) != GR_OK ||
+      (st = gr__gl_rigid_projector(g->cur_model, g->c.C, true, &g->c, &n_rb, err)) != GR_OK) {
+    release(g);
+    return st;
+  }
+  const bool first = g->s0 == 0;
+  if (first)
+    g->s0 = g->c.s;
+  g->c.s = g->s0;
+  /* The rigid rotation's multiplier moves from 1 to exp(-sigma T): Newton needs M - I regular. */
+  if (g->c.R)
+    g->c.sigma = fmin(1e4, 0.05 / g->o.h);
+  gr__gl_jac_template(&g->c);
+  g->n_guards = 2 * g->c.n_mesh_guards;
+  for (size_t i = 0; i < g->c.n_bearing_guards; ++i)
+    g->n_guards += g->c.bearing_axes[i] ? 4 : 1;
+  if (g->n_guards > 64)
+    st = gr_error_add(err, GR_E_INPUT, "gear orbit: %zu switching functions; at most 64", g->n_guards);
+  if (st == GR_OK && first)
+    st = check_step(g, err);
+  if (st != GR_OK) {
+    release(g);
+    return st;
+  }
+  g->have = true;
+  g->p = p;
+  return GR_OK;
+}
+
+static gr_status flow(void *ctx, double p, const double *y0, double *y1, double *mono, gr_error_t *err) {
+  gr_gear_orbit_t *g = ctx;
+  gr_status st = ensure(g, p, err);
+  if (st != GR_OK)
+    return st;
+  const double T = g->period_revs * 2 * GR_PI / g->speed;
+  const size_t steps = (size_t)ceil(T / g->o.h - 1e-9);
+  const gr_ode_t ode = {.n = 2 * g->n_dof,
+                        .rhs = gr__gl_rhs,
+                        .jac = gr__gl_jac,
+                        .guard = g->n_guards ? gr__gl_guard : NULL,
+                        .n_guards = g->n_guards,
+                        .ctx = &g->c};
+  memcpy(y1, y0, 2 * g->n_dof * sizeof *y1);
+  st = gr_orbit_rk4_flow(&ode, 0, T, steps ? steps : 1, y1, mono, err);
+  if (st != GR_OK)
+    gr_error_add(err, st, "gear orbit: the flow failed at %.1f rpm (parameter %.9g)",
+                 g->speed * 60 / (2 * GR_PI), p);
+  return st;
+}
+
+static gr_status probe(void *ctx, double p, const double *y, double *values, gr_error_t *err) {
+  gr_gear_orbit_t *g = ctx;
+  gr_status st = ensure(g, p, err);
+  if (st != GR_OK)
+    return st;
+  const size_t n = g->n_dof;
+  double *v = g->c.w; /* n workspace of the context, free between flows */
+  for (size_t i = 0; i < n; ++i)
+    v[i] = g->c.s * y[n + i];
+  const gr_probe_t *pr = &g->probe;
+  gr_mesh_state_t ms;
+  gr_bearing_state_t bs;
+  switch (pr->kind) {
+  case GR_PROBE_DOF:
+    values[0] = y[pr->index];
+    break;
+  case GR_PROBE_DOF_VELOCITY:
+    values[0] = v[pr->index];
+    break;
+  case GR_PROBE_MESH_DEFLECTION:
+  case GR_PROBE_MESH_RATE:
+  case GR_PROBE_MESH_FORCE:
+  case GR_PROBE_MESH_CONTACT:
+    gr_forces_mesh_state(g->forces, pr->index, 0.0, y, v, &ms);
+    values[0] = pr->kind == GR_PROBE_MESH_DEFLECTION ? ms.deflection
+                : pr->kind == GR_PROBE_MESH_RATE     ? ms.rate
+                : pr->kind == GR_PROBE_MESH_FORCE    ? ms.force
+                                                     : (double)ms.contact;
+    break;
+  case GR_PROBE_BEARING_FX:
+  case GR_PROBE_BEARING_FY:
+  case GR_PROBE_BEARING_CONTACT:
+    gr_forces_bearing_state(g->forces, pr->index, 0.0, y, v, &bs);
+    values[0] = pr->kind == GR_PROBE_BEARING_FX   ? bs.fx
+                : pr->kind == GR_PROBE_BEARING_FY ? bs.fy
+                                                  : (double)bs.contact;
+    break;
+  }
+  return GR_OK;
+}
+
+gr_status gr_gear_orbit_create(const gr_system_t *sys, const gr_model_t *model,
+                               const gr_gear_orbit_opts_t *opt, gr_gear_orbit_t **out, gr_error_t *err) {
+  *out = NULL;
+  if (!gr_forcing_is_periodic(sys, model))
+    return gr_error_add(
+        err, GR_E_INPUT,
+        "gear orbit: the forcing is not periodic (a ball bearing's rolling-element passage is "
+        "not commensurate with the shaft speed), so there is no periodic orbit to shoot for; "
+        "use a sweep (Poincare sections on the probe's maxima) instead");
+  gr_gear_orbit_t *g = gr_calloc(1, sizeof *g, err);
+  if (!g)
+    return GR_E_NOMEM;
+  g->sys = sys;
+  g->model = model;
+  g->o = opt ? *opt : gr_gear_orbit_opts_default();
+  if (!(g->o.h > 0))
+    g->o.h = 5e-6;
+  if (g->o.builder && !(g->o.speed > 0))
+    g->o.speed = sys->operating.speed;
+  g->n_dof = model->n_dof;
+  g->period_revs = gr_forcing_least_period_revs(sys, model);
+  g->scale = gr_calloc(2 * g->n_dof, sizeof *g->scale, err);
+  if (!g->scale) {
+    gr_gear_orbit_free(g);
+    return GR_E_NOMEM;
+  }
+  for (size_t i = 0; i < 2 * g->n_dof; ++i)
+    g->scale[i] = 1e-6;
+  gr_status st = gr_probe_lookup(sys, model, g->o.probe[0] ? g->o.probe : "mesh.dte", &g->probe, err);
+  if (st != GR_OK) {
+    gr_gear_orbit_free(g);
+    return st;
+  }
+  g->pb = (gr_orbit_problem_t){.n = 2 * g->n_dof,
+                               .flow = flow,
+                               .probe = probe,
+                               .n_probes = 1,
+                               .ctx = g,
+                               .scale = g->scale,
+                               .p_scale = 1.0};
+  *out = g;
+  return GR_OK;
+}
+
+const gr_orbit_problem_t *gr_gear_orbit_problem(gr_gear_orbit_t *g) {
+  return &g->pb;
+}
+
+double gr_gear_orbit_period_revs(const gr_gear_orbit_t *g) {
+  return g->period_revs;
+}
+
+double gr_gear_orbit_period(const gr_gear_orbit_t *g, double p) {
+  const double speed = g->o.builder ? g->o.speed : p;
+  return g->period_revs * 2 * GR_PI / speed;
+}
+
+/* Per block (displacements, scaled velocities): the largest entry, so that Newton's tolerance and
+ * the arclength are relative to the size of the motion, not to each DOF's (a near-zero axial DOF
+ * would otherwise weigh as much as the mesh deflection). */
+static void set_scales(gr_gear_orbit_t *g, const double *y) {
+  const size_t n = g->n_dof;
+  for (int b = 0; b < 2; ++b) {
+    double mx = 0;
+    for (size_t i = 0; i < n; ++i)
+      mx = fmax(mx, fabs(y[b * n + i]));
+    if (!(mx > 0))
+      mx = 1e-6;
+    for (size_t i = 0; i < n; ++i)
+      g->scale[b * n + i] = mx;
+  }
+}
+
+gr_status gr_gear_orbit_start(gr_gear_orbit_t *g, double p, double transient_revs, double *y_out,
+                              gr_error_t *err) {
+  gr_status st = ensure(g, p, err);
+  if (st != GR_OK)
+    return st;
+  gr_simulate_request_t req = gr_simulate_request_default(g->cur_sys);
+  req.speed = g->speed;
+  req.forces = g->o.forces;
+  /* Whole revolutions are whole forcing periods (the least period divides one, or is a whole number
+   * of them). */
+  const double P = g->period_revs >= 1 ? g->period_revs : 1.0;
+  req.transient_revs = fmax(0.0, ceil(transient_revs / P) * P - P);
+  req.revs = P;
+  req.samples_per_rev = 4;
+  gr_simulation_t sim;
+  memset(&sim, 0, sizeof sim);
+  if ((st = gr_simulate(g->cur_sys, g->cur_model, &req, &sim, err)) != GR_OK)
+    return gr_error_add(err, st, "gear orbit: the start's time response failed at %.1f rpm",
+                        g->speed * 60 / (2 * GR_PI));
+  const size_t n = g->n_dof;
+  for (size_t i = 0; i < n; ++i) {
+    y_out[i] = sim.x_final[i];
+    y_out[n + i] = sim.v_final[i] / g->c.s;
+  }
+  gr_simulation_free(&sim);
+  set_scales(g, y_out);
+  return GR_OK;
+}

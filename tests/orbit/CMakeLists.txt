@@ -1,0 +1,2 @@
+gr_test(test_orbit_linear SOURCES test_orbit_linear.c LIBS gr_orbit PkgConfig::GR_LAPACKE)
+gr_test(test_orbit_duffing SOURCES test_orbit_duffing.c LIBS gr_orbit)

@@ -1,0 +1,156 @@
+/* Periodic orbits of the gear model (coarse seed system, 60 DOF, no unbalance: the forcing period is
+ * one mesh period): the least forcing period, and at 3000 rpm (period-1 in the baseline sweep,
+ * docs/paper-table3.md) shooting from the simulated state converges with all Floquet multipliers
+ * inside the unit circle; with 10 um of transmission error the period doubling the sweep shows near
+ * 5400 rpm is located within its 100 rpm step (issue 9 acceptance). */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "gearrotor/config.h"
+#include "gearrotor/gear_orbit.h"
+
+static const double RPM = 2 * GR_PI / 60;
+
+static void load(gr_system_t *sys, gr_model_t *model, double wheel_e) {
+  gr_error_t err;
+  gr_error_init(&err);
+  assert_int_equal(gr_config_load(GR_SOURCE_DIR "/examples/seed-baseline.yaml", sys, &err), GR_OK);
+  for (size_t s = 0; s < sys->n_shafts; ++s)
+    sys->shafts[s].element_length = 0.1; /* 60 DOF: RK4 stable at 5e-6 s */
+  sys->gears[1].eccentricity = wheel_e;
+  assert_int_equal(gr_model_build(sys, model, &err), GR_OK);
+}
+
+static void test_least_period(void **state) {
+  (void)state;
+  gr_system_t sys;
+  gr_model_t model;
+  load(&sys, &model, 0);
+  /* Mesh only: one mesh period, 1/40 of a driver revolution (the sweep's strobe stays 1 rev). */
+  assert_true(fabs(gr_forcing_least_period_revs(&sys, &model) - 1.0 / 40) < 1e-15);
+  assert_true(gr_forcing_period_revs(&sys, &model) == 1.0);
+  gr_model_free(&model);
+  gr_system_free(&sys);
+  load(&sys, &model, 20e-6);
+  assert_true(gr_forcing_least_period_revs(&sys, &model) == 5.0);
+  gr_model_free(&model);
+  gr_system_free(&sys);
+}
+
+static void test_period1_orbit_at_3000rpm(void **state) {
+  (void)state;
+  gr_system_t sys;
+  gr_model_t model;
+  load(&sys, &model, 0);
+  gr_error_t err;
+  gr_error_init(&err);
+  gr_gear_orbit_t *g = NULL;
+  const gr_gear_orbit_opts_t o = gr_gear_orbit_opts_default();
+  assert_int_equal(gr_gear_orbit_create(&sys, &model, &o, &g, &err), GR_OK);
+  const gr_orbit_problem_t *pb = gr_gear_orbit_problem(g);
+  assert_int_equal(pb->n, 2 * model.n_dof);
+  double *y = calloc(pb->n, sizeof *y);
+  assert_int_equal(gr_gear_orbit_start(g, 3000 * RPM, 50, y, &err), GR_OK);
+  gr_orbit_point_t pt;
+  const int rc = gr_orbit_shoot(pb, 1, 3000 * RPM, y, NULL, &pt, &err);
+  if (rc != GR_OK)
+    fprintf(stderr, "%s\n", err.text);
+  assert_int_equal(rc, GR_OK);
+  double dmax = 0, ymax = 0;
+  for (size_t i = 0; i < pb->n; ++i) {
+    dmax = fmax(dmax, fabs(pt.y[i] - y[i]) / pb->scale[i]);
+    ymax = fmax(ymax, fabs(pt.y[i]) / pb->scale[i]);
+  }
+  printf("3000 rpm: %zu Newton iterations, residual %.3g, max |mu| %.6f (mu1 %.6f%+.6fi), "
+         "dte %.6g m, start off by %.3g (scaled)\n",
+         pt.iterations, pt.residual, pt.max_abs_mu, pt.mu_re[0], pt.mu_im[0], pt.probes[0], dmax);
+  assert_true(pt.residual < 1e-9);
+  assert_true(pt.stable && pt.max_abs_mu < 1);
+  free(y);
+  gr_orbit_point_free(&pt);
+  gr_gear_orbit_free(g);
+  gr_model_free(&model);
+  gr_system_free(&sys);
+}
+
+/* 10 um of first-harmonic transmission error: the sweep (docs/paper-table3.md, 100 rpm steps) is
+ * period-1 at 5300 rpm and locked to 0.5 f_m from 5400 rpm. Continuation must locate a period
+ * doubling of the mesh-period orbit inside that step, with no other bifurcation before it. */
+static void test_te_variant_period_doubling(void **state) {
+  (void)state;
+  gr_system_t sys;
+  gr_model_t model;
+  gr_error_t err;
+  gr_error_init(&err);
+  const gr_config_override_t ov[] = {
+      {"shafts.driver.element_length", "100 mm"},
+      {"shafts.driven.element_length", "100 mm"},
+      {"meshes.mesh.transmission_error", "{harmonics: [{cos: 10 um, sin: 0 um}]}"}};
+  assert_int_equal(gr_config_load_overrides(GR_SOURCE_DIR "/examples/seed-baseline.yaml", ov, 3, &sys, &err),
+                   GR_OK);
+  assert_int_equal(gr_model_build(&sys, &model, &err), GR_OK);
+  gr_gear_orbit_t *g = NULL;
+  assert_int_equal(gr_gear_orbit_create(&sys, &model, NULL, &g, &err), GR_OK);
+  gr_orbit_problem_t pb = *gr_gear_orbit_problem(g);
+  double *y = calloc(pb.n, sizeof *y);
+  assert_int_equal(gr_gear_orbit_start(g, 5200 * RPM, 100, y, &err), GR_OK);
+  pb.p_scale = 300 * RPM;
+  gr_orbit_cont_opts_t o = gr_orbit_cont_opts_default(5200 * RPM, 5500 * RPM);
+  o.ds = 50.0 / 300;
+  o.switch_doubling = false;
+  gr_orbit_diagram_t d;
+  const int rc = gr_orbit_continue(&pb, y, &o, NULL, NULL, &d, &err);
+  if (rc != GR_OK)
+    fprintf(stderr, "%s\n", err.text);
+  assert_int_equal(rc, GR_OK);
+  assert_int_equal(d.n_bifs, 1);
+  const gr_orbit_bif_t *b = &d.bifs[0];
+  printf("TE 10 um: %s at %.1f rpm (mu %.4f), %zu points, %s\n", gr_bif_type_name(b->type), b->p / RPM,
+         b->mu_re, d.n_points, d.stop_reason);
+  assert_int_equal(b->type, GR_BIF_PERIOD_DOUBLING);
+  assert_true(b->p > 5300 * RPM && b->p < 5400 * RPM);
+  for (size_t i = 0; i < d.n_points; ++i)
+    assert_true(d.points[i].stable == (d.points[i].p < b->p));
+  gr_orbit_diagram_free(&d);
+  free(y);
+  gr_gear_orbit_free(g);
+  gr_model_free(&model);
+  gr_system_free(&sys);
+}
+
+/* Ball bearings: the forcing has no period, an explicit error. */
+static void test_ball_bearings_refused(void **state) {
+  (void)state;
+  gr_system_t sys;
+  gr_model_t model;
+  gr_error_t err;
+  gr_error_init(&err);
+  assert_int_equal(gr_config_load(GR_SOURCE_DIR "/examples/seed-ball-bearings.yaml", &sys, &err), GR_OK);
+  for (size_t s = 0; s < sys.n_shafts; ++s)
+    sys.shafts[s].element_length = 0.1;
+  assert_int_equal(gr_model_build(&sys, &model, &err), GR_OK);
+  gr_gear_orbit_t *g = NULL;
+  assert_int_equal(gr_gear_orbit_create(&sys, &model, NULL, &g, &err), GR_E_INPUT);
+  assert_null(g);
+  assert_non_null(strstr(err.text, "not periodic"));
+  gr_model_free(&model);
+  gr_system_free(&sys);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_least_period),
+      cmocka_unit_test(test_period1_orbit_at_3000rpm),
+      cmocka_unit_test(test_te_variant_period_doubling),
+      cmocka_unit_test(test_ball_bearings_refused),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
