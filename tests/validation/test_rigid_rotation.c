@@ -12,6 +12,7 @@
 #include <stdint.h>
 
 #include <cmocka.h>
+#include <float.h>
 #include <lapacke.h>
 #include <math.h>
 #include <stdlib.h>
@@ -86,7 +87,10 @@ static void test_forces_do_no_work_on_the_free_rotation(void **state) {
     assert_true(fabs(work) <= 1e-12 * sqrt(fnorm) * 1e3);
   }
   /* The linear operators: K_struct phi = 0 and G phi = 0, to the round-off of a computed null
-   * vector (relative to the largest entries). */
+   * vector (relative to the largest entries). phi comes from dsygvd, whose backward error is
+   * c n eps ||K|| (Golub & Van Loan, 8.7): every component of phi, the lateral rotations that G
+   * multiplies included, carries round-off of that order. The bound for G is 100 n eps; the old
+   * 1e-12 was met with one LAPACK build (1.4e-12 measured with Debian's reference LAPACK 3.11). */
   double kmax = 0, gmax = 0, pmax = 0;
   for (size_t i = 0; i < n * n; ++i) {
     kmax = fmax(kmax, fabs(fx.model.K_struct[i]));
@@ -100,7 +104,7 @@ static void test_forces_do_no_work_on_the_free_rotation(void **state) {
       k += fx.model.K_struct[i + n * j] * fx.phi[j];
       g += fx.model.G[i + n * j] * fx.phi[j];
     }
-    assert_true(fabs(k) < 1e-10 * kmax * pmax && fabs(g) < 1e-12 * gmax * pmax);
+    assert_true(fabs(k) < 1e-10 * kmax * pmax && fabs(g) < 100.0 * (double)n * DBL_EPSILON * gmax * pmax);
   }
   gr_forces_free(forces);
   free(x);
