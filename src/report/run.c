@@ -195,6 +195,15 @@ static void model_section(run_t *r) {
   json_object_set_new(m, "gears", json_integer((json_int_t)s->n_gears));
   json_object_set_new(m, "bearings", json_integer((json_int_t)s->n_bearings));
   json_object_set_new(m, "meshes", json_integer((json_int_t)s->n_meshes));
+  /* What the time response integrates, and how well it stands for the full model. */
+  const gr_reduced_t *red = r->model.reduced;
+  json_object_set_new(m, "reduction",
+                      red ? json_pack("{s:I, s:I, s:I, s:I, s:f, s:f, s:I}", "coordinates",
+                                      (json_int_t)red->model.n_dof, "boundary", (json_int_t)red->n_boundary,
+                                      "modes", (json_int_t)red->n_modes, "static", (json_int_t)red->n_static,
+                                      "max_error_pct", 100 * red->max_error, "f_limit_hz", red->f_limit,
+                                      "checked", (json_int_t)red->n_checked)
+                          : json_null());
   char v[128], g[96];
   for (size_t i = 0; i < s->n_shafts; ++i) {
     snprintf(g, sizeof g, "shaft %s", s->shafts[i].name);
