@@ -18,6 +18,25 @@ endif()
 # POSIX APIs (mkstemp, strdup, clock_gettime) in a strict C17 build.
 add_compile_definitions(_POSIX_C_SOURCE=200809L)
 
+# Sanitizer builds (scripts/test.sh runs the whole suite in build-asan with GR_SANITIZE=address,undefined).
+# Every UB report stops the program so a test fails instead of printing and passing.
+set(GR_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list (e.g. address,undefined); empty: none")
+if(GR_SANITIZE)
+  add_compile_options(-fsanitize=${GR_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=${GR_SANITIZE})
+endif()
+# libFuzzer targets in tests/fuzz (scripts/fuzz.sh). The libraries get coverage instrumentation and
+# ASan/UBSan; only the fuzz targets link libFuzzer's main (-fsanitize=fuzzer, set in tests/fuzz).
+option(GR_FUZZ "Build the libFuzzer targets of tests/fuzz (needs CMAKE_C_COMPILER=clang)" OFF)
+if(GR_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "GR_FUZZ needs clang (configure with -DCMAKE_C_COMPILER=clang)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GrDependencies)
 
@@ -29,5 +48,7 @@ add_subdirectory(src)
 if(GR_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+elseif(GR_FUZZ)
+  add_subdirectory(tests/fuzz) # the fuzz targets alone (scripts/fuzz.sh), without the test suite
 endif()
 add_subdirectory(bench)

@@ -21,6 +21,8 @@ packages=(
   clang-format         # one code style, checked by the test command
   chromium             # the report's browser test (headless: figures load, videos play)
   time                 # GNU time -v for bench/run.sh
+  clang libclang-rt-14-dev llvm   # fuzzing: clang's libFuzzer + ASan/UBSan runtimes, llvm-symbolizer for stacks
+  valgrind             # memcheck of a quick study in the test command
 )
 
 missing=()

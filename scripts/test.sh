@@ -9,3 +9,26 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGR_WERROR=ON
 cmake --build build -j"$(nproc)"
 bash scripts/check-format.sh
 ctest --test-dir build --output-on-failure -j"$(nproc)"
+
+# A quick study end to end under valgrind memcheck (about 4 minutes): any invalid access, use of
+# uninitialised memory or definite leak fails; tests/sanitizers/valgrind.supp: third-party leaks only.
+vg_out=$(mktemp -d)
+OPENBLAS_NUM_THREADS=1 valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite \
+  --suppressions=tests/sanitizers/valgrind.supp build/gearrotor run tests/sanitizers/valgrind-smoke.yaml \
+  -o "$vg_out" --jobs 1 >/dev/null
+rm -rf "$vg_out"
+
+# The whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer (gcc). Leaks fail a test;
+# tests/sanitizers/lsan.supp holds the only allowed exceptions (leaks inside third-party libraries).
+export ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1:check_initialization_order=1:detect_stack_use_after_return=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+export LSAN_OPTIONS=suppressions=$PWD/tests/sanitizers/lsan.supp:print_suppressions=0
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGR_WERROR=ON -DGR_SANITIZE=address,undefined
+cmake --build build-asan -j"$(nproc)"
+ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -E '^cli_mpi_identical$'
+# OpenMPI dlcloses its components before LeakSanitizer looks, so leaks inside them have no library name a
+# suppression could match: the MPI test keeps ASan's memory checks but runs without leak checking.
+ASAN_OPTIONS=$ASAN_OPTIONS:detect_leaks=0 ctest --test-dir build-asan --output-on-failure -R '^cli_mpi_identical$'
+
+# Fuzz smoke: each libFuzzer target (clang, tests/fuzz) for 60 s, two at a time; any crash, leak or hang fails.
+bash scripts/fuzz.sh 60

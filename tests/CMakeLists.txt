@@ -17,3 +17,6 @@ foreach(dir core config model modal solve analysis orbit study plot render video
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# Fuzz targets: corpus replay tests in every build, libFuzzer binaries with GR_FUZZ (scripts/fuzz.sh).
+add_subdirectory(fuzz)

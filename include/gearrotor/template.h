@@ -51,7 +51,8 @@
  * section (named, at the position it opened), a close that does not match ("{{/b}} closes {{#a}} opened
  * at 3:5") or closes nothing, sections nested deeper than GR_TEMPLATE_MAX_NESTING. Render errors:
  * unknown partial, partial depth exceeded, missing name in strict mode, object/array as a value, output
- * larger than options.max_output.
+ * larger than options.max_output, more than options.max_output tags and texts visited (nested sections
+ * over arrays can loop exponentially often while writing nothing).
  *
  * Safety. The engine reads only the len bytes it is given (the text need not be NUL-terminated and may
  * hold NUL bytes), recurses at most GR_TEMPLATE_MAX_NESTING sections per partial level and at most
@@ -95,7 +96,7 @@ typedef struct {
   gr_template_loader_fn load; /* NULL: every partial is unknown */
   void *load_user;            /* passed to load; for gr_template_load_dir, the directory (char *) */
   int max_partial_depth;      /* 0: GR_TEMPLATE_DEFAULT_PARTIAL_DEPTH; 1..GR_TEMPLATE_MAX_PARTIAL_DEPTH */
-  size_t max_output;          /* bytes; 0: GR_TEMPLATE_DEFAULT_MAX_OUTPUT (bounds runaway loops) */
+  size_t max_output;          /* bytes, and tags visited; 0: GR_TEMPLATE_DEFAULT_MAX_OUTPUT (bounds loops) */
 } gr_template_options_t;
 
 /* Compiles len bytes of text. source names the template in errors (NULL: "<template>"). On error *out

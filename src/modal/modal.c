@@ -22,6 +22,11 @@
 
 #define GR_TWO_PI 6.283185307179586476925286766559
 
+/* glibc defines C11's CMPLX only for GCC >= 4.7, which clang (claiming GCC 4.2) is not. */
+#ifndef CMPLX
+#define CMPLX(x, y) __builtin_complex((double)(x), (double)(y))
+#endif
+
 /* Kinetic-energy share that makes a mode lateral, axial or torsional rather than coupled. */
 #define GR_KIND_SHARE_MIN 0.8
 /* Null space of K relative to M: |w^2| <= this times the largest |w^2| (see the top comment). */

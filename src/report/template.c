@@ -471,6 +471,7 @@ typedef struct {
 typedef struct {
   char *buf;
   size_t len, cap, max;
+  size_t steps;      /* nodes visited: sections over arrays can loop exponentially long without output */
   int at_line_start; /* nothing emitted yet on the current output line: where partial indentation goes */
   const gr_template_options_t *opt;
   int max_depth;
@@ -766,6 +767,11 @@ static gr_status render_nodes(renderer_t *r, const gr_template_t *tpl, size_t be
   gr_status st = GR_OK;
   for (size_t i = begin; i < end && st == GR_OK; ++i) {
     const node_t *nd = &tpl->nodes[i];
+    if (++r->steps > r->max)
+      return gr_error_add(r->err, GR_E_INPUT,
+                          "%s:%zu:%zu: rendering visits more than %zu tags and texts (options.max_output); "
+                          "nested sections over arrays loop too often",
+                          tpl->source, nd->line, nd->col, r->max);
     switch (nd->kind) {
     case NODE_TEXT:
       st = put_text(r, tpl->text + nd->off, nd->len, indent);

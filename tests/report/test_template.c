@@ -398,6 +398,28 @@ static void test_render_errors(void **state) {
   expect_opt("{{#xs}}01234{{/xs}}", "{\"xs\": [1, 2]}", &small, "0123401234");
 }
 
+/* Found by tests/fuzz (fuzz_template): sections over arrays nested n deep visit 3^n bodies while writing
+ * nothing, so the output limit alone never stopped them; the visits count against max_output too. */
+static void test_empty_loops_are_bounded(void **state) {
+  (void)state;
+  const char *xs = "{\"xs\": [1, 2, 3]}";
+  gr_template_options_t small = {.max_output = 20};
+  /* 1 + 3 (1 + 3) = 13 visits fit, 1 + 3 (1 + 3 (1 + 3)) = 40 do not */
+  expect_opt("{{#xs}}{{#xs}}{{#xs}}{{/xs}}{{/xs}}{{/xs}}", xs, &small, "");
+  expect_error_opt("{{#xs}}{{#xs}}{{#xs}}{{#xs}}{{/xs}}{{/xs}}{{/xs}}{{/xs}}", xs, &small,
+                   SOURCE ":1:22: rendering visits more than 20 tags and texts (options.max_output); nested "
+                          "sections over arrays loop too often");
+  char *deep = nested(40); /* 3^40 visits unbounded */
+  gr_error_t err;
+  gr_status st;
+  gr_template_options_t opt = {.max_output = 1 << 16};
+  char *out = run(deep, "{\"a\": [1, 2, 3]}", &opt, &st, &err);
+  assert_null(out);
+  assert_int_equal(st, GR_E_INPUT);
+  assert_non_null(strstr(err.text, "rendering visits more than 65536 tags and texts"));
+  free(deep);
+}
+
 static void test_strict_mode(void **state) {
   (void)state;
   const gr_template_options_t strict = {.strict = 1};
@@ -646,6 +668,7 @@ int main(void) {
       cmocka_unit_test(test_compile_errors),
       cmocka_unit_test(test_nesting_limit),
       cmocka_unit_test(test_render_errors),
+      cmocka_unit_test(test_empty_loops_are_bounded),
       cmocka_unit_test(test_strict_mode),
       cmocka_unit_test(test_table_of_rows),
       cmocka_unit_test(test_render_twice_identical),
