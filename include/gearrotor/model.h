@@ -205,23 +205,23 @@ typedef struct {
 } gr_reduce_options_t;
 
 struct gr_reduced {
-  gr_model_t model;       /* in reduced coordinates (no nodes; model.n_dof = boundary + modes + static) */
-  size_t n_full;          /* DOF of the full model */
-  size_t n_boundary;      /* physical coordinates, first in q */
-  size_t *boundary;       /* n_boundary: full DOF of each */
-  size_t *reduced_index;  /* n_full: coordinate of a boundary DOF in q, SIZE_MAX for interior DOF */
-  size_t n_modes;         /* fixed-interface modes kept */
-  size_t n_static;        /* static correction vectors (gravity, torques away from the boundary) */
-  bool auto_modes;        /* n_modes chosen by the check */
-  double *T;              /* n_full x model.n_dof, column-major: x = T q */
-  double *P;              /* model.n_dof x n_full: q = P x, exact for x in the span of T */
-  double speed;           /* rad/s, the speed of the check */
-  double f_limit;         /* Hz */
-  double tolerance;       /* relative */
-  size_t n_checked;       /* full-model frequencies compared (those up to f_limit) */
-  double max_error;       /* largest relative error among them */
-  double max_error_at;    /* full-model frequency of that error, Hz */
-  double f_highest;       /* highest frequency of the reduced model, Hz (what limits an explicit step) */
+  gr_model_t model;      /* in reduced coordinates (no nodes; model.n_dof = boundary + modes + static) */
+  size_t n_full;         /* DOF of the full model */
+  size_t n_boundary;     /* physical coordinates, first in q */
+  size_t *boundary;      /* n_boundary: full DOF of each */
+  size_t *reduced_index; /* n_full: coordinate of a boundary DOF in q, SIZE_MAX for interior DOF */
+  size_t n_modes;        /* fixed-interface modes kept */
+  size_t n_static;       /* static correction vectors (gravity, torques away from the boundary) */
+  bool auto_modes;       /* n_modes chosen by the check */
+  double *T;             /* n_full x model.n_dof, column-major: x = T q */
+  double *P;             /* model.n_dof x n_full: q = P x, exact for x in the span of T */
+  double speed;          /* rad/s, the speed of the check */
+  double f_limit;        /* Hz */
+  double tolerance;      /* relative */
+  size_t n_checked;      /* full-model frequencies compared (those up to f_limit) */
+  double max_error;      /* largest relative error among them */
+  double max_error_at;   /* full-model frequency of that error, Hz */
+  double f_highest;      /* highest frequency of the reduced model, Hz (what limits an explicit step) */
 };
 
 /* Builds the reduced model of a full one, checked as above. Errors: the bound not met with the

@@ -60,8 +60,8 @@ typedef struct {
   size_t n_probes;
   gr_probe_t *probes;
   size_t n_samples;
-  double *t;      /* n_samples */
-  double *values; /* n_samples x n_probes, row-major (one row per sample) */
+  double *t;            /* n_samples */
+  double *values;       /* n_samples x n_probes, row-major (one row per sample) */
   size_t n_dof;         /* of the full model: x_final and v_final are physical */
   size_t n_coordinates; /* integrated: the reduced model's coordinates, or n_dof */
   double *x_final;      /* final state, for continuation */
