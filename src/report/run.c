@@ -17,11 +17,13 @@
 #include "gearrotor/video.h"
 #include "report_internal.h"
 
+#include <dirent.h>
 #include <errno.h>
 #include <ftw.h>
 #include <jansson.h>
 #include <math.h>
 #include <nettle/sha2.h>
+#include <signal.h>
 #include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -1136,6 +1138,30 @@ static gr_status run_all(run_t *r, gr_run_result_t *res, gr_error_t *err) {
   return gr_report_write(r->summary, r->opt->templates_dir, r->dir, err);
 }
 
+/* The temporary folders (NAME.tmp-PID, NAME.old-PID) of runs of this study that were killed before
+ * they could clean up: their process is gone. A live run's folders are left alone. */
+static void remove_abandoned(const char *out_root, const char *name) {
+  DIR *d = opendir(out_root);
+  if (!d)
+    return;
+  const size_t n = strlen(name);
+  struct dirent *e;
+  while ((e = readdir(d)) != NULL) {
+    const char *rest = e->d_name + n;
+    if (strncmp(e->d_name, name, n) != 0 ||
+        (strncmp(rest, ".tmp-", 5) != 0 && strncmp(rest, ".old-", 5) != 0))
+      continue;
+    char *end;
+    const long pid = strtol(rest + 5, &end, 10);
+    if (*end != '\0' || pid <= 0 || (kill((pid_t)pid, 0) == 0 || errno != ESRCH))
+      continue;
+    char path[PATH_BUF];
+    snprintf(path, sizeof path, "%s/%s", out_root, e->d_name);
+    remove_tree(path);
+  }
+  closedir(d);
+}
+
 gr_status gr_study_run(const char *study_path, const gr_run_options_t *options, gr_run_result_t *result,
                        gr_error_t *err) {
   memset(result, 0, sizeof *result);
@@ -1171,6 +1197,7 @@ gr_status gr_study_run(const char *study_path, const gr_run_options_t *options, 
     snprintf(result->study_dir, sizeof result->study_dir, "%s/%s", options->out_root, r->sys.name);
     snprintf(r->dir, sizeof r->dir, "%s.tmp-%ld", result->study_dir, (long)getpid());
     snprintf(r->journal, sizeof r->journal, "%s/.%s.journal", options->out_root, r->sys.name);
+    remove_abandoned(options->out_root, r->sys.name);
     r->summary = json_object();
     r->timings = json_array();
     /* Say before the first sweep point, not after an hour, that the run will not fit. */

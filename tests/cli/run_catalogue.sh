@@ -114,8 +114,9 @@ expect_failure "memory budget" 2 "budget-memory.yaml:$n:18" "budget.memory: 20 M
 expect_failure "disk budget" 2 "budget-disk.yaml:$n:16" "budget.disk: 1 MB: this study's report needs about" \
   "$work/out" -- "$bin" run --quiet -o "$work/out" "$work/budget-disk.yaml"
 
-# An older report at the target survives a failed run untouched.
-mkdir -p "$work/keep/report-smoke"
+# An older report at the target survives a failed run untouched; the temporary folder of a run that
+# was killed (its process gone) is cleared away.
+mkdir -p "$work/keep/report-smoke" "$work/keep/report-smoke.tmp-999999999"
 echo "older report" >"$work/keep/report-smoke/index.html"
 bash -c 'ulimit -f 16; exec "$@"' _ "$bin" run --quiet -o "$work/keep" "$study" >/dev/null 2>&1
 rc=$?
