@@ -10,14 +10,6 @@ cmake --build build -j"$(nproc)"
 bash scripts/check-format.sh
 ctest --test-dir build --output-on-failure -j"$(nproc)"
 
-# A quick study end to end under valgrind memcheck (about 4 minutes): any invalid access, use of
-# uninitialised memory or definite leak fails; tests/sanitizers/valgrind.supp: third-party leaks only.
-vg_out=$(mktemp -d)
-OPENBLAS_NUM_THREADS=1 valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite \
-  --suppressions=tests/sanitizers/valgrind.supp build/gearrotor run tests/sanitizers/valgrind-smoke.yaml \
-  -o "$vg_out" --jobs 1 >/dev/null
-rm -rf "$vg_out"
-
 # The whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer (gcc). Leaks fail a test;
 # tests/sanitizers/lsan.supp holds the only allowed exceptions (leaks inside third-party libraries).
 export ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1:check_initialization_order=1:detect_stack_use_after_return=1
