@@ -233,15 +233,23 @@ static void comparison_findings(const json_t *c, const char *unit, json_t *out) 
       ++changed;
     }
   }
-  if (isfinite(lo))
-    put(&l, "RMS changes by %+.3g to %+.3g µm per band; ", lo, hi);
+  char a[32], b[32];
+  snprintf(a, sizeof a, "%+.3g", lo);
+  snprintf(b, sizeof b, "%+.3g", hi);
+  if (isfinite(lo) && strcmp(a, b) == 0)
+    put(&l, "RMS changes by %s µm; ", a);
+  else if (isfinite(lo))
+    put(&l, "RMS changes by %s to %s µm per band; ", a, b);
   if (changed) {
     put(&l, "the state differs in %zu of %zu bands, first at ", changed, json_array_size(rows));
     put_range(&l, num(first_changed, "from"), num(first_changed, "to"), unit);
     put(&l, "%s%s (%s → %s).", unit[0] ? " " : "", unit, str(first_changed, "state_a"),
         str(first_changed, "state_b"));
   } else {
-    put(&l, "the same state in all %zu bands.", json_array_size(rows));
+    if (json_array_size(rows) == 1)
+      put(&l, "the same state throughout.");
+    else
+      put(&l, "the same state in all %zu bands.", json_array_size(rows));
   }
   json_array_append_new(out, json_string(l.text));
 }

@@ -93,6 +93,22 @@ static void test_comparison_states_width_change_and_rms(void **state) {
   json_decref(s);
 }
 
+/* One band compared: one RMS change, and no plural. */
+static void test_comparison_of_one_band(void **state) {
+  (void)state;
+  json_t *rows = json_pack("[{s:f,s:f,s:s,s:s,s:f}]", "from", 2000.0, "to", 8000.0, "state_a", "period-1",
+                           "state_b", "period-1", "rms_change_um", -0.00737);
+  json_t *c = json_pack("{s:s, s:s, s:o, s:f, s:f, s:n}", "name", "shaft-400mm", "against", "base", "rows",
+                        rows, "chaotic_width_a", 0.0, "chaotic_width_b", 0.0, "chaotic_width_change_percent");
+  json_t *s = json_pack("{s:[{s:s}], s:[o]}", "sweeps", "unit", "rpm", "comparisons", c);
+  json_t *f = gr__report_findings(s);
+  assert_string_equal(finding(f, 0),
+                      "Variant shaft-400mm against base: no chaotic band in either; RMS changes by "
+                      "-0.00737 µm; the same state throughout.");
+  json_decref(f);
+  json_decref(s);
+}
+
 static void test_failed_criteria_and_critical_speeds_named(void **state) {
   (void)state;
   json_t *s = json_pack("{s:{s:{s:[{s:f,s:f,s:s,s:f,s:f,s:b}]}}, s:[{s:s,s:b,s:s,s:s},{s:s,s:b,s:s,s:s}]}",
@@ -116,6 +132,7 @@ int main(void) {
       cmocka_unit_test(test_departures_listed_worst_first),
       cmocka_unit_test(test_continuation_bifurcations_named),
       cmocka_unit_test(test_comparison_states_width_change_and_rms),
+      cmocka_unit_test(test_comparison_of_one_band),
       cmocka_unit_test(test_failed_criteria_and_critical_speeds_named),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
