@@ -5,6 +5,7 @@
 #include "gearrotor/config.h"
 #include "gearrotor/core.h"
 #include "gearrotor/model.h"
+#include "gearrotor/sweep.h"
 #include "gearrotor/system.h"
 
 #include <stdbool.h>
@@ -51,6 +52,10 @@ const char *gr_cli_default_study(void);
 
 /* Prints an error report (every line prefixed by "gearrotor: " unless it already names a file). */
 void gr_cli_report(const gr_error_t *err);
+
+/* Runs a command that distributes sweeps over MPI ranks: under mpirun every rank but 0 serves the
+ * sweeps of rank 0's command, and all exit with rank 0's status; without mpirun it is command alone. */
+int gr_cli_distributed(int argc, char **argv, int (*command)(int argc, char **argv, gr_dist_t *dist));
 
 /* Loads a study and builds its model; prints errors; returns the exit status (0 on success). */
 int gr_cli_load(const char *path, gr_system_t *sys, gr_model_t *model, bool build_model);

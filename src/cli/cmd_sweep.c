@@ -896,16 +896,6 @@ static int sweep_command(int argc, char **argv, gr_dist_t *dist) {
   return rc;
 }
 
-/* Under mpirun every rank but 0 serves the sweeps of rank 0; all exit with rank 0's status. */
 int gr_cli_sweep(int argc, char **argv) {
-  gr_dist_t *dist = NULL;
-  gr_error_t err;
-  gr_error_init(&err);
-  if (gr_dist_start(&dist, &err) != GR_OK) {
-    gr_cli_report(&err);
-    return gr_status_exit_code(err.status);
-  }
-  if (gr_dist_rank(dist) > 0)
-    return gr_dist_finish(dist, gr_dist_serve(dist));
-  return gr_dist_finish(dist, sweep_command(argc, argv, dist));
+  return gr_cli_distributed(argc, argv, sweep_command);
 }

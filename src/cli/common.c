@@ -21,6 +21,19 @@ void gr_cli_report(const gr_error_t *err) {
   fprintf(stderr, "%s\n", err->text[0] ? err->text : gr_status_name(err->status));
 }
 
+int gr_cli_distributed(int argc, char **argv, int (*command)(int argc, char **argv, gr_dist_t *dist)) {
+  gr_dist_t *dist = NULL;
+  gr_error_t err;
+  gr_error_init(&err);
+  if (gr_dist_start(&dist, &err) != GR_OK) {
+    gr_cli_report(&err);
+    return gr_status_exit_code(err.status);
+  }
+  if (gr_dist_rank(dist) > 0)
+    return gr_dist_finish(dist, gr_dist_serve(dist));
+  return gr_dist_finish(dist, command(argc, argv, dist));
+}
+
 int gr_cli_load(const char *path, gr_system_t *sys, gr_model_t *model, bool build_model) {
   gr_error_t err;
   gr_error_init(&err);

@@ -130,30 +130,13 @@ void gr__job_encode(gr__buf_t *b, const gr_sweep_request_t *req, bool has_builde
   }
   gr__buf_u64(b, has_builder);
   /* The request travels field by field (its padding and pointers mean nothing elsewhere). */
-  const double f[] = {req->from,
-                      req->to,
-                      req->step,
-                      req->transient_revs,
-                      req->revs,
-                      req->section_revs,
-                      req->lyapunov_revs,
-                      req->lyapunov_step,
-                      req->waterfall_orders,
-                      req->solver.step,
-                      req->solver.rtol,
-                      req->solver.atol};
+  double f[GR__REQUEST_REALS];
+  uint64_t u[GR__REQUEST_INTS];
+  gr__request_numbers(req, f, u);
   gr__buf_put(b, f, sizeof f);
-  const uint64_t u[] = {(uint64_t)req->direction,
-                        (uint64_t)req->samples_per_rev,
-                        req->chunk_size,
-                        (uint64_t)req->jobs,
-                        (uint64_t)req->section,
-                        req->waterfall_bins,
-                        (uint64_t)req->solver.kind,
-                        (uint64_t)req->solver.max_steps,
-                        (uint64_t)req->solver.allow_unstable_step,
-                        req->resume};
   gr__buf_put(b, u, sizeof u);
+  gr__buf_u64(b, (uint64_t)req->jobs);
+  gr__buf_u64(b, req->resume);
   gr__buf_str(b, req->probe);
   gr__buf_str(b, req->journal ? req->journal : "");
   gr__buf_u64(b, req->values ? req->n_values : 0);
@@ -203,33 +186,14 @@ static bool job_decode(const unsigned char *data, size_t len, job_t *j) {
   j->param.fixed = j->fixed;
   j->param.n_fixed = (size_t)n_fixed;
   j->has_builder = gr__get_u64(&r) != 0;
-  double f[12];
-  uint64_t u[10];
+  double f[GR__REQUEST_REALS];
+  uint64_t u[GR__REQUEST_INTS];
   gr__get(&r, f, sizeof f);
   gr__get(&r, u, sizeof u);
   gr_sweep_request_t *q = &j->req;
-  q->from = f[0];
-  q->to = f[1];
-  q->step = f[2];
-  q->transient_revs = f[3];
-  q->revs = f[4];
-  q->section_revs = f[5];
-  q->lyapunov_revs = f[6];
-  q->lyapunov_step = f[7];
-  q->waterfall_orders = f[8];
-  q->solver.step = f[9];
-  q->solver.rtol = f[10];
-  q->solver.atol = f[11];
-  q->direction = (gr_sweep_direction)u[0];
-  q->samples_per_rev = (int)u[1];
-  q->chunk_size = (size_t)u[2];
-  q->jobs = (int)u[3];
-  q->section = (gr_section_kind)u[4];
-  q->waterfall_bins = (size_t)u[5];
-  q->solver.kind = (gr_solver_kind)u[6];
-  q->solver.max_steps = (long)u[7];
-  q->solver.allow_unstable_step = u[8] != 0;
-  q->resume = u[9] != 0;
+  gr__request_set_numbers(q, f, u);
+  q->jobs = (int)gr__get_u64(&r);
+  q->resume = gr__get_u64(&r) != 0;
   gr__get_str(&r, q->probe, sizeof q->probe);
   j->journal = gr__get_strdup(&r);
   const uint64_t n_values = gr__get_u64(&r);

@@ -310,31 +310,14 @@ bool gr__journal_key(const gr_sweep_request_t *req, const struct gr_sweep_param 
   }
   hash_str(&h, origin->key);
   hash_str(&h, origin->unit);
-  const double f[] = {req->from,
-                      req->to,
-                      req->step,
-                      req->transient_revs,
-                      req->revs,
-                      req->section_revs,
-                      req->lyapunov_revs,
-                      req->lyapunov_step,
-                      req->waterfall_orders,
-                      req->solver.step,
-                      req->solver.rtol,
-                      req->solver.atol};
-  for (size_t i = 0; i < sizeof f / sizeof f[0]; ++i)
+  double f[GR__REQUEST_REALS];
+  uint64_t u[GR__REQUEST_INTS];
+  gr__request_numbers(req, f, u);
+  for (size_t i = 0; i < GR__REQUEST_REALS; ++i)
     hash_f64(&h, f[i]);
-  const uint64_t u[] = {(uint64_t)req->direction,
-                        (uint64_t)req->samples_per_rev,
-                        req->chunk_size,
-                        req->n_values,
-                        (uint64_t)req->section,
-                        req->waterfall_bins,
-                        (uint64_t)req->solver.kind,
-                        (uint64_t)req->solver.max_steps,
-                        (uint64_t)req->solver.allow_unstable_step};
-  for (size_t i = 0; i < sizeof u / sizeof u[0]; ++i)
+  for (size_t i = 0; i < GR__REQUEST_INTS; ++i)
     hash_u64(&h, u[i]);
+  hash_u64(&h, req->n_values);
   for (size_t i = 0; req->values && i < req->n_values; ++i)
     hash_f64(&h, req->values[i]);
   hash_str(&h, req->probe);
@@ -431,4 +414,54 @@ void gr_sweep_journal_remove(const char *dir) {
     }
   closedir(d);
   rmdir(dir);
+}
+
+void gr__request_numbers(const gr_sweep_request_t *req, double reals[GR__REQUEST_REALS],
+                         uint64_t ints[GR__REQUEST_INTS]) {
+  const double f[GR__REQUEST_REALS] = {req->from,
+                                       req->to,
+                                       req->step,
+                                       req->transient_revs,
+                                       req->revs,
+                                       req->section_revs,
+                                       req->lyapunov_revs,
+                                       req->lyapunov_step,
+                                       req->waterfall_orders,
+                                       req->solver.step,
+                                       req->solver.rtol,
+                                       req->solver.atol};
+  const uint64_t u[GR__REQUEST_INTS] = {(uint64_t)req->direction,
+                                        (uint64_t)req->samples_per_rev,
+                                        req->chunk_size,
+                                        (uint64_t)req->section,
+                                        req->waterfall_bins,
+                                        (uint64_t)req->solver.kind,
+                                        (uint64_t)req->solver.max_steps,
+                                        (uint64_t)req->solver.allow_unstable_step};
+  memcpy(reals, f, sizeof f);
+  memcpy(ints, u, sizeof u);
+}
+
+void gr__request_set_numbers(gr_sweep_request_t *req, const double reals[GR__REQUEST_REALS],
+                             const uint64_t ints[GR__REQUEST_INTS]) {
+  req->from = reals[0];
+  req->to = reals[1];
+  req->step = reals[2];
+  req->transient_revs = reals[3];
+  req->revs = reals[4];
+  req->section_revs = reals[5];
+  req->lyapunov_revs = reals[6];
+  req->lyapunov_step = reals[7];
+  req->waterfall_orders = reals[8];
+  req->solver.step = reals[9];
+  req->solver.rtol = reals[10];
+  req->solver.atol = reals[11];
+  req->direction = (gr_sweep_direction)ints[0];
+  req->samples_per_rev = (int)ints[1];
+  req->chunk_size = (size_t)ints[2];
+  req->section = (gr_section_kind)ints[3];
+  req->waterfall_bins = (size_t)ints[4];
+  req->solver.kind = (gr_solver_kind)ints[5];
+  req->solver.max_steps = (long)ints[6];
+  req->solver.allow_unstable_step = ints[7] != 0;
 }

@@ -74,6 +74,15 @@ bool gr__journal_load(const char *dir, const gr__layout_t *lay, size_t j, gr__ch
                       gr_sweep_point_t *points);
 
 /* The sweep description a serving rank needs (origin, request, values, journal), and back. */
+/* Every number of a request that can change a result, in one fixed order: the journal key hashes
+ * them and an MPI job carries them, so a field added here reaches both. */
+#define GR__REQUEST_REALS 12
+#define GR__REQUEST_INTS  8
+void gr__request_numbers(const gr_sweep_request_t *req, double reals[GR__REQUEST_REALS],
+                         uint64_t ints[GR__REQUEST_INTS]);
+void gr__request_set_numbers(gr_sweep_request_t *req, const double reals[GR__REQUEST_REALS],
+                             const uint64_t ints[GR__REQUEST_INTS]);
+
 void gr__job_encode(gr__buf_t *b, const gr_sweep_request_t *req, bool has_builder);
 /* Runs the chunks of the encoded sweep that belong to rank of size and encodes them into out. */
 gr_status gr__job_serve(const unsigned char *job, size_t len, int rank, int size, gr__buf_t *out,
