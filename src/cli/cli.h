@@ -53,6 +53,16 @@ const char *gr_cli_default_study(void);
 /* Prints an error report (every line prefixed by "gearrotor: " unless it already names a file). */
 void gr_cli_report(const gr_error_t *err);
 
+/* Whether a --param names the driver speed ("speed", "operating.speed"). */
+bool gr_cli_is_speed_param(const char *param);
+/* A range value "20", "20 um" or "20um": the number and the unit text after it; a usage error of
+ * command naming opt otherwise. */
+bool gr_cli_split_value(const char *command, const char *opt, const char *text, double *v, char *unit,
+                        size_t len);
+/* The unit a study writes after the number of a key ("40 um" -> "um"; of the first key when several,
+ * comma-separated, take the value); "" when it writes none. */
+void gr_cli_study_unit(const char *file, const char *keys, char *unit, size_t len);
+
 /* Runs a command that distributes sweeps over MPI ranks: under mpirun every rank but 0 serves the
  * sweeps of rank 0's command, and all exit with rank 0's status; without mpirun it is command alone. */
 int gr_cli_distributed(int argc, char **argv, int (*command)(int argc, char **argv, gr_dist_t *dist));

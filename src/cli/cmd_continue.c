@@ -145,44 +145,6 @@ static int parse(int argc, char **argv, cont_args_t *a) {
   return 0;
 }
 
-static bool is_speed(const char *param) {
-  return !strcmp(param, "speed") || !strcmp(param, "operating.speed");
-}
-
-/* "20", "20 um": the number and the unit after it. */
-static bool split_value(const char *opt, const char *text, double *v, char *unit, size_t len) {
-  char *end = NULL;
-  errno = 0;
-  *v = strtod(text, &end);
-  if (end == text || errno || !isfinite(*v)) {
-    gr_cli_usage_error("continue", "%s: '%s': expected a number, optionally with a unit ('20 um')", opt,
-                       text);
-    return false;
-  }
-  while (*end == ' ')
-    ++end;
-  snprintf(unit, len, "%s", end);
-  return true;
-}
-
-/* The unit the study writes after the number of a key ("40 um" -> "um"). */
-static void study_unit(const char *file, const char *keys, char *unit, size_t len) {
-  char text[256], key[256];
-  snprintf(key, sizeof key, "%.*s", (int)strcspn(keys, ","), keys);
-  gr_error_t err;
-  gr_error_init(&err);
-  unit[0] = '\0';
-  if (gr_config_lookup(file, key, text, sizeof text, &err) != GR_OK)
-    return;
-  char *end = NULL;
-  (void)strtod(text, &end);
-  if (end == text)
-    return;
-  while (*end == ' ')
-    ++end;
-  snprintf(unit, len, "%s", end);
-}
-
 typedef struct {
   bool speed;
   char unit[32];
@@ -191,7 +153,7 @@ typedef struct {
 
 static int parse_range(const cont_args_t *a, range_t *r) {
   memset(r, 0, sizeof *r);
-  r->speed = is_speed(a->param);
+  r->speed = gr_cli_is_speed_param(a->param);
   const char *texts[4] = {a->from_text, a->to_text, a->step_text, a->max_step_text};
   const char *opts[4] = {"--from", "--to", "--step", "--max-step"};
   double v[4] = {0, 0, 0, 0};
@@ -200,7 +162,7 @@ static int parse_range(const cont_args_t *a, range_t *r) {
     if (!texts[k])
       continue;
     if (r->speed ? !gr_cli_parse_speed(opts[k], texts[k], &v[k])
-                 : !split_value(opts[k], texts[k], &v[k], units[k], sizeof units[k]))
+                 : !gr_cli_split_value("continue", opts[k], texts[k], &v[k], units[k], sizeof units[k]))
       return GR_EXIT_USAGE;
   }
   if (r->speed) {
@@ -219,7 +181,7 @@ static int parse_range(const cont_args_t *a, range_t *r) {
     if (given[0])
       snprintf(r->unit, sizeof r->unit, "%.31s", given);
     else
-      study_unit(a->file, a->param, r->unit, sizeof r->unit);
+      gr_cli_study_unit(a->file, a->param, r->unit, sizeof r->unit);
   }
   r->from = v[0];
   r->to = v[1];

@@ -208,46 +208,6 @@ static int parse(int argc, char **argv, sweep_args_t *a) {
   return 0;
 }
 
-static bool is_speed(const char *param) {
-  return !strcmp(param, "speed") || !strcmp(param, "operating.speed");
-}
-
-/* A range value "20", "20 um" or "20um": the number and the unit text after it. */
-static bool split_value(const char *opt, const char *text, double *v, char *unit, size_t len) {
-  char *end = NULL;
-  errno = 0;
-  *v = strtod(text, &end);
-  if (end == text || errno || !isfinite(*v)) {
-    gr_cli_usage_error("sweep", "%s: '%s': expected a number, optionally with a unit ('20 um')", opt, text);
-    return false;
-  }
-  while (*end == ' ')
-    ++end;
-  snprintf(unit, len, "%s", end);
-  return true;
-}
-
-/* The unit a study writes after the number of a key ("40 um" -> "um"). */
-static void study_unit(const char *file, const char *keys, char *unit, size_t len) {
-  char text[256], key[256];
-  /* of the first key, when several take the value */
-  snprintf(key, sizeof key, "%.*s", (int)strcspn(keys, ","), keys);
-  gr_error_t err;
-  gr_error_init(&err);
-  unit[0] = '\0';
-  if (gr_config_lookup(file, key, text, sizeof text, &err) != GR_OK)
-    return;
-  double v;
-  char *end = NULL;
-  v = strtod(text, &end);
-  (void)v;
-  if (end == text)
-    return;
-  while (*end == ' ')
-    ++end;
-  snprintf(unit, len, "%s", end);
-}
-
 typedef struct {
   bool speed;
   char unit[32];
@@ -256,7 +216,7 @@ typedef struct {
 
 static int parse_range(const sweep_args_t *a, range_t *r) {
   memset(r, 0, sizeof *r);
-  r->speed = is_speed(a->param);
+  r->speed = gr_cli_is_speed_param(a->param);
   if (r->speed) {
     if (!gr_cli_parse_speed("--from", a->from_text, &r->from) ||
         !gr_cli_parse_speed("--to", a->to_text, &r->to) ||
@@ -272,7 +232,7 @@ static int parse_range(const sweep_args_t *a, range_t *r) {
   double v[3];
   char units[3][32];
   for (int k = 0; k < 3; ++k)
-    if (!split_value(opts[k], texts[k], &v[k], units[k], sizeof units[k]))
+    if (!gr_cli_split_value("sweep", opts[k], texts[k], &v[k], units[k], sizeof units[k]))
       return GR_EXIT_USAGE;
   const char *given = "";
   for (int k = 0; k < 3; ++k) {
@@ -285,7 +245,7 @@ static int parse_range(const sweep_args_t *a, range_t *r) {
   if (given[0])
     snprintf(r->unit, sizeof r->unit, "%.31s", given);
   else
-    study_unit(a->file, a->param, r->unit, sizeof r->unit);
+    gr_cli_study_unit(a->file, a->param, r->unit, sizeof r->unit);
   r->from = v[0];
   r->to = v[1];
   r->step = v[2];

@@ -1,6 +1,7 @@
 #include "cli.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -151,4 +152,41 @@ int gr_cli_load_with(const char *path, const gr_config_override_t *set, size_t n
 int gr_cli_default_jobs(void) {
   const long n = sysconf(_SC_NPROCESSORS_ONLN);
   return n > 0 ? (int)(n > 256 ? 256 : n) : 1;
+}
+
+bool gr_cli_is_speed_param(const char *param) {
+  return !strcmp(param, "speed") || !strcmp(param, "operating.speed");
+}
+
+bool gr_cli_split_value(const char *command, const char *opt, const char *text, double *v, char *unit,
+                        size_t len) {
+  char *end = NULL;
+  errno = 0;
+  *v = strtod(text, &end);
+  if (end == text || errno || !isfinite(*v)) {
+    gr_cli_usage_error(command, "%s: '%s': expected a number, optionally with a unit ('20 um')", opt, text);
+    return false;
+  }
+  while (*end == ' ')
+    ++end;
+  snprintf(unit, len, "%s", end);
+  return true;
+}
+
+void gr_cli_study_unit(const char *file, const char *keys, char *unit, size_t len) {
+  char text[256], key[256];
+  /* of the first key, when several take the value */
+  snprintf(key, sizeof key, "%.*s", (int)strcspn(keys, ","), keys);
+  gr_error_t err;
+  gr_error_init(&err);
+  unit[0] = '\0';
+  if (gr_config_lookup(file, key, text, sizeof text, &err) != GR_OK)
+    return;
+  char *end = NULL;
+  (void)strtod(text, &end);
+  if (end == text)
+    return;
+  while (*end == ' ')
+    ++end;
+  snprintf(unit, len, "%s", end);
 }
