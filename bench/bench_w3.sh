@@ -5,7 +5,9 @@
 #   reference: full FE model (solver.reduction none), dense operators, fixed-step RK4. The paper's
 #              h = 1e-5 s is beyond this model's stability limit (8.5e-6 s: rk4 refuses it), so the
 #              reference uses the study's 5e-6 s, the largest round step below the limit.
-#   fast:      the default path of the study (reduction auto, the study's solver).
+#              Every point integrates its transient (--method simulate): the paper's method.
+#   fast:      the default path of the study (reduction auto, the study's solver, --method auto: periodic
+#              orbits by shooting where they attract, simulation elsewhere).
 # Both sweeps' data files are kept in bench/results/w3-data/{reference,fast} for bench/accuracy.sh.
 # Usage: bench/bench_w3.sh
 set -euo pipefail
@@ -18,7 +20,7 @@ speeds=(--param speed --from 2000 --to 7950 --step 850 --transient-revs 200 --re
 data=bench/results/w3-data
 rm -rf "$data"
 GR_BENCH_KEEP=$data/reference bench/harness.sh w3-reference -- "./$build/gearrotor" sweep \
-  examples/paper-speed-sweep.yaml "${speeds[@]}" --set solver.reduction=none --solver rk4 --dt 5e-6 --out '{out}'
+  examples/paper-speed-sweep.yaml "${speeds[@]}" --set solver.reduction=none --solver rk4 --dt 5e-6 --method simulate --out '{out}'
 GR_BENCH_KEEP=$data/fast bench/harness.sh w3-fast -- "./$build/gearrotor" sweep \
   examples/paper-speed-sweep.yaml "${speeds[@]}" "$@" --out '{out}'
 ref=$(ls -t bench/results/*-w3-reference.txt | head -1)

@@ -58,6 +58,13 @@ double gr_gear_orbit_period(const gr_gear_orbit_t *g, double p);
 gr_status gr_gear_orbit_start(gr_gear_orbit_t *g, double p, double transient_revs, double *y_out,
                               gr_error_t *err);
 
+/* The orbit state y (2 n_dof) of the physical state x, v (n_dof each) at p, and the problem's state
+ * scales set from it: the guess of a shooting that continues a time response. */
+gr_status gr_gear_orbit_state_of(gr_gear_orbit_t *g, double p, const double *x, const double *v, double *y,
+                                 gr_error_t *err);
+/* The physical state x, v of an orbit state y (after gr_gear_orbit_state_of or _start). */
+void gr_gear_orbit_physical(const gr_gear_orbit_t *g, const double *y, double *x, double *v);
+
 #ifdef __cplusplus
 }
 #endif

@@ -37,6 +37,20 @@ typedef enum { GR_SECTION_AUTO = 0, GR_SECTION_STROBE = 1, GR_SECTION_MAXIMA = 2
 
 const char *gr_section_kind_name(gr_section_kind kind); /* "auto", "stroboscopic", "maxima" */
 
+/* How a point's steady state is found. SIMULATE: the time response through the transient revolutions
+ * (the paper's method). AUTO: first the periodic orbit by shooting (gear_orbit.h) from the state the
+ * point starts from; when Newton converges and the orbit attracts so fast that the transient would
+ * have reached it (max |mu|^(forcing periods of the transient) <= 1e-3), the point is that orbit:
+ * one revolution of it is integrated and the recorded revolutions repeat it. Points where shooting
+ * fails or the orbit is unstable or slow to attract are simulated, so quasi-periodic and chaotic
+ * motion and coexisting attractors are found as before. Needs periodic forcing and stroboscopic
+ * sections; otherwise AUTO simulates. */
+typedef enum { GR_SWEEP_METHOD_AUTO = 0, GR_SWEEP_METHOD_SIMULATE = 1 } gr_sweep_method;
+
+const char *gr_sweep_method_name(gr_sweep_method method); /* "auto", "simulate" */
+/* "auto" or "simulate" (also "orbit" for auto); false for anything else. */
+bool gr_sweep_method_parse(const char *text, gr_sweep_method *out);
+
 /* Builds the system and model of one value of a swept study parameter (gr_sweep_param_build is the
  * one for study keys). Whatever it fills is freed by the sweep with gr_model_free / gr_system_free. */
 typedef struct {
@@ -66,6 +80,7 @@ typedef struct {
                not depend on it: every chunk starts from the static equilibrium */
   gr_solver_options_t solver;
   gr_section_kind section;
+  gr_sweep_method method;  /* AUTO (default): periodic orbits by shooting where they attract */
   double section_revs;     /* > 0: stroboscopic samples every this many driver revolutions (rounded to a
                               whole number) instead of the least common forcing period */
   double lyapunov_revs;    /* > 0: lambda1 by the tangent method over this many revolutions after the
@@ -109,6 +124,7 @@ typedef struct {
   double waterfall_df;             /* Hz per waterfall bin */
   double *waterfall;               /* waterfall_bins amplitudes (the largest spectrum bin in each) */
   char evidence[256];              /* the classifier's one-line summary */
+  bool from_orbit;                 /* the steady state came from shooting (method AUTO), not a transient */
   double wall_seconds;
 } gr_sweep_point_t;
 

@@ -291,7 +291,8 @@ typedef struct {
   double revs, transient_revs;               /* 0: the study's simulate section */
   char probe[96];                            /* "" = mesh.dte */
   bool lyapunov;                             /* lambda1 per point (the tangent method; RK4) */
-  bool continuation;        /* also continue the periodic orbit over the range (shooting, Floquet) */
+  bool simulate_only; /* method: simulate (every point's transient integrated), not auto (shooting first) */
+  bool continuation;  /* also continue the periodic orbit over the range (shooting, Floquet) */
   int continuation_periods; /* forcing periods of the continued orbit (1) */
   int chunk;                /* points per chunk (0: 8); chunks run in parallel with --jobs */
   gr_source_t src;

@@ -17,7 +17,7 @@ const char gr_cli_sweep_help[] =
     "                       [--probe NAME] [--revs N] [--transient-revs N] [--section KIND] [--section-revs "
     "N]\n"
     "                       [--lyapunov REVS] [--lyapunov-step S] [--solver NAME] [--dt S] [--chunk N]\n"
-    "                       [--jobs N] [--resume]\n"
+    "                       [--method auto|simulate] [--jobs N] [--resume]\n"
     "                       [--out DIR] [--json]\n"
     "\n"
     "Sweep of the nonlinear time response over one study parameter: bifurcation-diagram data and the\n"
@@ -50,21 +50,20 @@ const char gr_cli_sweep_help[] =
     "                          revolutions (RK4; about 10x the cost of a plain run of that length)\n"
     "  --lyapunov-step S       RK4 step of the tangent run (default 5e-6 s; below the stability limit)\n"
     "  --solver NAME, --dt S   integrator and its fixed step (default: the study's solver section)\n"
+    "  --method M              auto (default): a periodic orbit found by shooting that attracts within\n"
+    "                          the transient stands for the point; simulate: every transient integrated\n"
     "  --jobs N                threads over the chunks (default: the cores); the numbers do not change\n"
     "  --resume                with --out: reuse the chunks journalled in DIR.journal by a killed run\n"
-    "  --out DIR               write DIR/points.csv (one row per point), strobe.csv (the Poincare\n"
-    "                          samples: the bifurcation diagram), waterfall.csv (spectrum against the\n"
-    "                          parameter), bands.csv and bands.md (the band table); with --versus also\n"
-    "                          points-b.csv, strobe-b.csv, bands-b.md, compare.csv and compare.md. DIR\n"
-    "                          appears complete or not at all\n"
+    "  --out DIR               write DIR/points.csv, strobe.csv (the bifurcation diagram), waterfall.csv,\n"
+    "                          bands.csv and bands.md; with --versus also the -b files and compare.csv,\n"
+    "                          compare.md (docs/sweeps.md). DIR appears complete or not at all\n"
     "  --json                  print the points as JSON (label, period, lambda1, d2, k01, peaks, ...)\n"
     "\n"
     "Examples:\n"
     "  gearrotor sweep examples/seed-baseline.yaml --param speed --from 2000 --to 8000 --step 100 \\\n"
     "      --revs 50 --transient-revs 200 --out sweep-baseline\n"
     "  gearrotor sweep examples/seed-baseline.yaml --param speed --from 2000 --to 8000 --step 250 \\\n"
-    "      --versus-set gears.pinion.eccentricity=20um --versus-set gears.wheel.eccentricity=20um --out "
-    "cmp\n";
+    "      --versus-set gears.pinion.eccentricity=20um --out cmp\n";
 
 #define MAX_SETS 32
 
@@ -77,6 +76,7 @@ typedef struct {
   long chunk, jobs;
   gr_solver_kind solver;
   gr_section_kind section;
+  gr_sweep_method method;
   gr_config_override_t set[MAX_SETS], versus_set[MAX_SETS];
   size_t n_set, n_versus_set;
   char set_text[2 * MAX_SETS][512];
@@ -162,7 +162,10 @@ static int parse(int argc, char **argv, sweep_args_t *a) {
         ok = parse_set(arg, val, a, a->set, &a->n_set);
       else if (!strcmp(arg, "--versus-set"))
         ok = parse_set(arg, val, a, a->versus_set, &a->n_versus_set);
-      else if (!strcmp(arg, "--section")) {
+      else if (!strcmp(arg, "--method")) {
+        if (!gr_sweep_method_parse(val, &a->method))
+          return gr_cli_usage_error("sweep", "--method: '%s': expected auto or simulate", val);
+      } else if (!strcmp(arg, "--section")) {
         if (!strcmp(val, "auto"))
           a->section = GR_SECTION_AUTO;
         else if (!strcmp(val, "strobe"))
@@ -717,6 +720,7 @@ static int run_sweeps(const sweep_args_t *a, const range_t *range, const char *f
   req.chunk_size = (size_t)a->chunk;
   req.jobs = a->jobs > 0 ? (int)a->jobs : gr_cli_default_jobs();
   req.section = a->section;
+  req.method = a->method;
   req.section_revs = a->section_revs;
   req.lyapunov_revs = a->lyapunov_revs;
   req.lyapunov_step = a->lyapunov_step;

@@ -60,6 +60,8 @@ static const char *const beam_names[] = {"euler-bernoulli", "timoshenko", NULL};
 static const char *const stiffness_model_names[] = {"fourier", "iso6336", NULL};
 /* = gr_solver_kind order */
 static const char *const solver_names[] = {"rk4", "arkode-erk", "arkode-imex", "cvode-bdf", "newmark", NULL};
+/* A sweep's steady states: shooting where an orbit attracts, else simulation; or simulation always. */
+static const char *const sweep_method_names[] = {"auto", "simulate", NULL};
 /* The spellings of render.h's gr_view_name, which the renderer parses back. */
 static const char *const view_names[] = {"iso", "front", "side", "axial", NULL};
 
@@ -308,6 +310,7 @@ static const gr__keydef sweep_keys[] = {
     KIND("probe", GR__K_TEXT, 0),
     KIND("lyapunov", GR__K_BOOL, 0),
     KIND("continuation", GR__K_BOOL, 0),
+    ENUM("method", sweep_method_names),
     {.key = "periods",
      .kind = GR__K_INT,
      .flags = GR__LO_GE | GR__HI_LE,
@@ -1591,6 +1594,9 @@ static void parse_sweep_spec(loader_t *L, const gr__ynode *node, const char *pat
   gr__get_num(&m, "transient_revs", &sw->transient_revs);
   gr__get_bool(&m, "lyapunov", &sw->lyapunov);
   gr__get_bool(&m, "continuation", &sw->continuation);
+  int method = 0;
+  if (gr__get_enum(&m, "method", &method) == GR__GOT_OK)
+    sw->simulate_only = method == 1;
   long periods = 1;
   gr__get_int(&m, "periods", &periods);
   sw->continuation_periods = (int)periods;

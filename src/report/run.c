@@ -557,6 +557,7 @@ static gr_status run_sweep(run_t *r, const gr_system_t *sys, const gr_model_t *m
     snprintf(req.probe, sizeof req.probe, "%s", spec->probe);
   if (spec->lyapunov)
     req.lyapunov_revs = 40;
+  req.method = spec->simulate_only ? GR_SWEEP_METHOD_SIMULATE : GR_SWEEP_METHOD_AUTO;
   req.jobs = r->opt->jobs;
   if (spec->chunk > 0)
     req.chunk_size = (size_t)spec->chunk;
@@ -751,6 +752,11 @@ static gr_status sweeps_section(run_t *r, gr_error_t *err) {
       json_object_set_new(figs, kinds[k], access(base, F_OK) == 0 ? json_string(rel) : json_null());
     }
     json_object_set_new(o, "figures", figs);
+    size_t from_orbit = 0;
+    for (size_t k = 0; k < r->sweeps[i].n_points; ++k)
+      from_orbit += r->sweeps[i].points[k].from_orbit;
+    json_object_set_new(o, "method", json_string(spec->simulate_only ? "simulate" : "auto"));
+    json_object_set_new(o, "points_from_orbit", json_integer((json_int_t)from_orbit));
     snprintf(rel, sizeof rel, "data/sweep-%s-points.csv", spec->name);
     json_object_set_new(o, "data", json_string(rel));
     double width = 0;

@@ -311,3 +311,25 @@ gr_status gr_gear_orbit_start(gr_gear_orbit_t *g, double p, double transient_rev
   set_scales(g, y_out);
   return GR_OK;
 }
+
+gr_status gr_gear_orbit_state_of(gr_gear_orbit_t *g, double p, const double *x, const double *v, double *y,
+                                 gr_error_t *err) {
+  gr_status st = ensure(g, p, err);
+  if (st != GR_OK)
+    return st;
+  const size_t n = g->n_dof;
+  for (size_t i = 0; i < n; ++i) {
+    y[i] = x[i];
+    y[n + i] = v[i] / g->c.s;
+  }
+  set_scales(g, y);
+  return GR_OK;
+}
+
+void gr_gear_orbit_physical(const gr_gear_orbit_t *g, const double *y, double *x, double *v) {
+  const size_t n = g->n_dof;
+  for (size_t i = 0; i < n; ++i) {
+    x[i] = y[i];
+    v[i] = g->s0 * y[n + i];
+  }
+}

@@ -18,7 +18,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#define MAGIC "GRCHUNK1"
+#define MAGIC "GRCHUNK2"
 
 /* ---- buffers ---- */
 
@@ -152,6 +152,7 @@ static void encode_point(gr__buf_t *b, const gr_sweep_point_t *p, size_t bins) {
   gr__buf_f64(b, p->waterfall_df);
   put_doubles(b, p->waterfall, bins);
   gr__buf_str(b, p->evidence);
+  gr__buf_u64(b, p->from_orbit ? 1 : 0);
   gr__buf_f64(b, p->wall_seconds);
 }
 
@@ -235,6 +236,7 @@ static void decode_point(gr__reader_t *r, gr_sweep_point_t *p, size_t bins) {
   p->waterfall_df = gr__get_f64(r);
   p->waterfall = get_doubles(r, bins);
   gr__get_str(r, p->evidence, sizeof p->evidence);
+  p->from_orbit = gr__get_u64(r) != 0;
   p->wall_seconds = gr__get_f64(r);
   if (!r->bad && !p->strobe && p->n_strobe)
     r->bad = true;
@@ -437,7 +439,8 @@ void gr__request_numbers(const gr_sweep_request_t *req, double reals[GR__REQUEST
                                         req->waterfall_bins,
                                         (uint64_t)req->solver.kind,
                                         (uint64_t)req->solver.max_steps,
-                                        (uint64_t)req->solver.allow_unstable_step};
+                                        (uint64_t)req->solver.allow_unstable_step,
+                                        (uint64_t)req->method};
   memcpy(reals, f, sizeof f);
   memcpy(ints, u, sizeof u);
 }
@@ -464,4 +467,5 @@ void gr__request_set_numbers(gr_sweep_request_t *req, const double reals[GR__REQ
   req->solver.kind = (gr_solver_kind)ints[5];
   req->solver.max_steps = (long)ints[6];
   req->solver.allow_unstable_step = ints[7] != 0;
+  req->method = (gr_sweep_method)ints[8];
 }

@@ -328,6 +328,7 @@ typedef struct {
   bool have_state;
   gr_probe_t probes[2]; /* the probe and its rate */
   size_t n_probes;
+  size_t orbit_periods; /* forcing periods of the last point's orbit (method AUTO): tried first */
 } point_ctx_t;
 
 /* Simulates one point (up to three times when its record has not settled) and measures it.
@@ -364,6 +365,13 @@ static gr_status run_point(point_ctx_t *c, const gr_sweep_request_t *req, size_t
   sr.probes = c->probes;
   sr.n_probes = c->n_probes;
   pt->lambda1 = pt->k01 = pt->harmonic_power_fraction = NAN;
+  pt->from_orbit = false;
+  /* Shooting stands in for the transient only where the section is the forcing's own period: then a
+   * periodic orbit gives exactly the samples the simulation would settle on. */
+  bool try_orbit = req->method == GR_SWEEP_METHOD_AUTO && periodic && pt->section == GR_SECTION_STROBE &&
+                   !(req->section_revs > 0) && sys->n_meshes > 0;
+  char orbit_note[160] = "";
+  size_t strobe_period = 0;
   for (int attempt = 0; attempt < 3; ++attempt) {
     gr_simulation_t sim;
     gr_error_t perr;
@@ -373,7 +381,16 @@ static gr_status run_point(point_ctx_t *c, const gr_sweep_request_t *req, size_t
       sr.x0 = c->x;
       sr.v0 = c->v;
     }
-    gr_status ps = gr_simulate(sys, model, &sr, &sim, &perr);
+    bool shot = false;
+    if (try_orbit && attempt == 0) {
+      const gr_status os = gr__sweep_orbit_point(sys, model, req, &sr, period, &c->orbit_periods, &sim, &shot,
+                                                 &strobe_period, orbit_note, sizeof orbit_note);
+      if (os != GR_OK)
+        return gr_error_add(err, os, "sweep: out of memory shooting the orbit at %.1f rpm",
+                            pt->speed * 60 / (2 * GR_PI));
+    }
+    pt->from_orbit = shot;
+    gr_status ps = shot ? GR_OK : gr_simulate(sys, model, &sr, &sim, &perr);
     if (ps != GR_OK) {
       pt->status = ps;
       /* Keep the head of the report: it names the point, the time and the solver. */
@@ -420,6 +437,16 @@ static gr_status run_point(point_ctx_t *c, const gr_sweep_request_t *req, size_t
     const double f_section =
         pt->section == GR_SECTION_STROBE ? pt->speed / (2 * GR_PI) / pt->section_period_revs : 0;
     classify_point(pt, s, f_section);
+    if (shot && !(pt->label == GR_STATE_PERIODIC && pt->period && strobe_period % pt->period == 0)) {
+      /* Not what an attracting orbit records: leave the point to the simulation, from the orbit. */
+      snprintf(orbit_note, sizeof orbit_note, "simulated (the orbit's record read %s)",
+               gr_state_label_name(pt->label));
+      try_orbit = false;
+      pt->from_orbit = false;
+      sr.transient_revs = whole_periods(req->transient_revs, period);
+      attempt = -1;
+      continue;
+    }
     /* Indicators that disagree get the longer record that settledness would get. */
     if (done && pt->label == GR_STATE_UNDETERMINED && attempt < 2)
       continue;
@@ -440,6 +467,10 @@ static gr_status run_point(point_ctx_t *c, const gr_sweep_request_t *req, size_t
     if (done && lyap_note[0]) {
       const size_t used = strlen(pt->evidence);
       snprintf(pt->evidence + used, sizeof pt->evidence - used, "; %s", lyap_note);
+    }
+    if (orbit_note[0]) {
+      const size_t used = strlen(pt->evidence);
+      snprintf(pt->evidence + used, sizeof pt->evidence - used, "; %s", orbit_note);
     }
     break;
   }

@@ -77,7 +77,7 @@ bool gr__journal_load(const char *dir, const gr__layout_t *lay, size_t j, gr__ch
 /* Every number of a request that can change a result, in one fixed order: the journal key hashes
  * them and an MPI job carries them, so a field added here reaches both. */
 #define GR__REQUEST_REALS 12
-#define GR__REQUEST_INTS  8
+#define GR__REQUEST_INTS  9
 void gr__request_numbers(const gr_sweep_request_t *req, double reals[GR__REQUEST_REALS],
                          uint64_t ints[GR__REQUEST_INTS]);
 void gr__request_set_numbers(gr_sweep_request_t *req, const double reals[GR__REQUEST_REALS],
@@ -87,6 +87,18 @@ void gr__job_encode(gr__buf_t *b, const gr_sweep_request_t *req, bool has_builde
 /* Runs the chunks of the encoded sweep that belong to rank of size and encodes them into out. */
 gr_status gr__job_serve(const unsigned char *job, size_t len, int rank, int size, gr__buf_t *out,
                         gr_error_t *err);
+
+/* The orbit path of a point (sweep_orbit.c, method AUTO): shoots the periodic orbit of *periods (1 or
+ * 2) forcing periods, then the other, from sr's start (x0 NULL: from a short time response) at
+ * sr->speed. When one is the point's steady state it fills out with its record (sr's probes, samples
+ * and recorded revolutions), sets *taken, *periods (for the next point) and *strobe_period (the
+ * stroboscopic period, in samples every section_revs revolutions, that the record must show). note
+ * gets a line for the evidence either way. Only memory failures are returned: any other failure of
+ * the shooting just leaves the point to the simulation. */
+gr_status gr__sweep_orbit_point(const gr_system_t *sys, const gr_model_t *model,
+                                const gr_sweep_request_t *req, const gr_simulate_request_t *sr,
+                                double section_revs, size_t *periods, gr_simulation_t *out, bool *taken,
+                                size_t *strobe_period, char *note, size_t note_len);
 
 /* MPI transfer (distribute.c). Rank 0: sends the job to every other rank. */
 gr_status gr__dist_send_job(gr_dist_t *dist, const gr__buf_t *job, gr_error_t *err);

@@ -303,6 +303,90 @@ static void test_section_period_asked_for(void **state) {
   gr_system_free(&sys);
 }
 
+/* The paper's speed sweep (coarse, 60 DOF) with te_um of first-harmonic transmission error. */
+static void load_paper(gr_system_t *sys, gr_model_t *model, double te) {
+  gr_error_t err;
+  gr_error_init(&err);
+  assert_int_equal(gr_config_load(GR_SOURCE_DIR "/examples/paper-speed-sweep.yaml", sys, &err), GR_OK);
+  sys->meshes[0].n_te = te > 0 ? 1 : 0;
+  sys->meshes[0].te_cos[0] = te;
+  sys->meshes[0].te_sin[0] = 0;
+  assert_int_equal(gr_model_build(sys, model, &err), GR_OK);
+}
+
+static void run_method(const gr_system_t *sys, const gr_model_t *model, double from_rpm, double to_rpm,
+                       double step_rpm, gr_sweep_method method, gr_sweep_t *out) {
+  gr_sweep_request_t req = gr_sweep_request_default(sys, from_rpm * RPM, to_rpm * RPM, step_rpm * RPM);
+  req.method = method;
+  req.revs = 20;
+  req.samples_per_rev = 16;
+  gr_error_t err;
+  gr_error_init(&err);
+  gr_status st = gr_sweep_run(sys, model, NULL, &req, NULL, NULL, out, &err);
+  if (st != GR_OK)
+    print_error("%s\n", err.text);
+  assert_int_equal(st, GR_OK);
+}
+
+/* Method AUTO stands a shot periodic orbit in for the transient: same label, and Poincare samples and
+ * RMS within 1 % of the motion's peak-to-peak of what 200 simulated revolutions settle on (issue 7's
+ * accuracy rule, bench/accuracy.sh). The continued second point must come from the orbit. */
+static void test_orbit_path_agrees_with_simulation(void **state) {
+  (void)state;
+  gr_system_t sys;
+  gr_model_t model;
+  load_paper(&sys, &model, 0);
+  gr_sweep_t fast, ref;
+  run_method(&sys, &model, 3000, 3100, 100, GR_SWEEP_METHOD_AUTO, &fast);
+  run_method(&sys, &model, 3000, 3100, 100, GR_SWEEP_METHOD_SIMULATE, &ref);
+  assert_true(fast.points[1].from_orbit);
+  assert_non_null(strstr(fast.points[1].evidence, "orbit of 1 mesh period by shooting"));
+  for (size_t k = 0; k < 2; ++k) {
+    const gr_sweep_point_t *f = &fast.points[k], *r = &ref.points[k];
+    print_message("%.0f rpm: auto %s | simulate %s\n", f->speed / RPM, f->evidence, r->evidence);
+    assert_false(r->from_orbit);
+    assert_int_equal(f->label, GR_STATE_PERIODIC);
+    assert_int_equal(f->label, r->label);
+    assert_int_equal(f->period, r->period);
+    assert_int_equal(f->n_strobe, r->n_strobe);
+    for (size_t i = 0; i < f->n_strobe; ++i)
+      assert_true(fabs(f->strobe[i] - r->strobe[i]) <= 0.01 * r->peak_to_peak);
+    assert_true(fabs(f->rms - r->rms) <= 0.01 * r->peak_to_peak);
+    assert_true(fabs(f->peak_to_peak - r->peak_to_peak) <= 0.01 * r->peak_to_peak);
+  }
+  gr_sweep_free(&fast);
+  gr_sweep_free(&ref);
+  gr_model_free(&model);
+  gr_system_free(&sys);
+}
+
+/* With 10 um of transmission error the mesh cycle has doubled at 6000 rpm (a multiplier through -1
+ * near 5320 rpm, docs/paper-table3.md): the one-mesh-period orbit is unstable and the orbit of two
+ * mesh periods is taken instead (still one sample a revolution: 40 teeth). At 8000 rpm the motion
+ * is chaotic: no orbit attracts, and the point is simulated and labelled from its record. */
+static void test_orbit_path_doubles_and_gives_way(void **state) {
+  (void)state;
+  gr_system_t sys;
+  gr_model_t model;
+  load_paper(&sys, &model, 10e-6);
+  gr_sweep_t doubled, chaos;
+  run_method(&sys, &model, 6000, 6000, 100, GR_SWEEP_METHOD_AUTO, &doubled);
+  print_message("6000 rpm: %s\n", doubled.points[0].evidence);
+  assert_true(doubled.points[0].from_orbit);
+  assert_non_null(strstr(doubled.points[0].evidence, "orbit of 2 mesh periods"));
+  assert_int_equal(doubled.points[0].label, GR_STATE_PERIODIC);
+  assert_int_equal(doubled.points[0].period, 1);
+  run_method(&sys, &model, 8000, 8000, 100, GR_SWEEP_METHOD_AUTO, &chaos);
+  print_message("8000 rpm: %s\n", chaos.points[0].evidence);
+  assert_false(chaos.points[0].from_orbit);
+  assert_non_null(strstr(chaos.points[0].evidence, "simulated ("));
+  assert_int_not_equal(chaos.points[0].label, GR_STATE_PERIODIC);
+  gr_sweep_free(&doubled);
+  gr_sweep_free(&chaos);
+  gr_model_free(&model);
+  gr_system_free(&sys);
+}
+
 /* Chunks start from the static equilibrium, so running them on two threads gives the same numbers
  * bit for bit as running them one after the other. */
 static void test_threads_give_identical_results(void **state) {
@@ -523,6 +607,8 @@ int main(void) {
       cmocka_unit_test(test_forcing_frequencies),
       cmocka_unit_test(test_threads_give_identical_results),
       cmocka_unit_test(test_section_period_asked_for),
+      cmocka_unit_test(test_orbit_path_agrees_with_simulation),
+      cmocka_unit_test(test_orbit_path_doubles_and_gives_way),
       cmocka_unit_test(test_param_sweep),
       cmocka_unit_test(test_journal_resume),
       cmocka_unit_test(test_failed_point_restarts_continuation),

@@ -1,0 +1,225 @@
+/* The orbit path of a sweep point (method AUTO, include/gearrotor/sweep.h): a periodic steady state
+ * found by shooting instead of by integrating the transient, and its record.
+ *
+ * Why it is the same answer: a simulated point that settles on a periodic orbit records that orbit,
+ * repeated, to within what is left of the transient. Shooting solves for the orbit directly (Newton
+ * on P(y) - y over the least forcing period, orbit.h) from the state the simulation would start
+ * from, and its Floquet multipliers say whether the simulation would have reached it: the transient
+ * of T forcing periods shrinks the start's distance from the orbit by about max |mu|^T. Only an orbit
+ * that the transient would have reached to 1e-3 of the motion's size is taken; everything else is
+ * simulated. */
+#include "gearrotor/gear_orbit.h"
+#include "gearrotor/sweep.h"
+#include "sweep_internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <time.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* The orbit is taken when the transient would bring the start within this fraction of the motion's
+ * size of it: far below the 1 % of the spread by which a bifurcation diagram's samples are compared. */
+#define RESIDUAL 1e-3
+/* Newton iterations from a continued state (the previous point's orbit) and from a short start. */
+#define CONTINUED_ITERATIONS 8
+#define START_ITERATIONS     14
+/* Revolutions of time response from the static equilibrium before the first shooting of a chunk. */
+#define START_REVS 2.0
+
+const char *gr_sweep_method_name(gr_sweep_method method) {
+  return method == GR_SWEEP_METHOD_SIMULATE ? "simulate" : "auto";
+}
+
+bool gr_sweep_method_parse(const char *text, gr_sweep_method *out) {
+  if (!strcmp(text, "auto") || !strcmp(text, "orbit")) {
+    *out = GR_SWEEP_METHOD_AUTO;
+    return true;
+  }
+  if (!strcmp(text, "simulate")) {
+    *out = GR_SWEEP_METHOD_SIMULATE;
+    return true;
+  }
+  return false;
+}
+
+/* The record of `revs` revolutions from the orbit's `cycle` revolutions (a whole number of its least
+ * periods) simulated once and repeated: sample k is sample k mod (cycle spr). */
+static gr_status repeat_cycle(const gr_simulation_t *one, size_t spr, size_t cycle, double revs,
+                              gr_simulation_t *out, gr_error_t *err) {
+  const size_t n_rev = (size_t)llround(revs), per = cycle * spr;
+  const size_t np = one->n_probes, n = n_rev * spr + 1;
+  if (one->n_samples < per + 1)
+    return gr_error_add(err, GR_E_NUMERIC, "sweep orbit: the cycle of the orbit has %zu samples, not %zu",
+                        one->n_samples, per + 1);
+  *out = *one;
+  out->probes = NULL;
+  out->t = NULL;
+  out->values = NULL;
+  out->x_final = out->v_final = NULL;
+  out->n_samples = n;
+  out->probes = gr_calloc(np, sizeof *out->probes, err);
+  out->t = gr_calloc(n, sizeof *out->t, err);
+  out->values = gr_calloc(n * np, sizeof *out->values, err);
+  out->x_final = gr_calloc(one->n_dof, sizeof *out->x_final, err);
+  out->v_final = gr_calloc(one->n_dof, sizeof *out->v_final, err);
+  if (!out->probes || !out->t || !out->values || !out->x_final || !out->v_final) {
+    gr_simulation_free(out);
+    return GR_E_NOMEM;
+  }
+  memcpy(out->probes, one->probes, np * sizeof *out->probes);
+  const double dt = (one->t[per] - one->t[0]) / (double)per;
+  for (size_t k = 0; k < n; ++k) {
+    out->t[k] = one->t[0] + dt * (double)k;
+    memcpy(out->values + k * np, one->values + (k % per) * np, np * sizeof *out->values);
+  }
+  memcpy(out->x_final, one->x_final, one->n_dof * sizeof *out->x_final);
+  memcpy(out->v_final, one->v_final, one->n_dof * sizeof *out->v_final);
+  return GR_OK;
+}
+
+/* Shoots the orbit from (x, v), or from a short time response when x is NULL. On GR_OK *taken says
+ * whether the orbit is the point's steady state; why names the reason when it is not. */
+static gr_status shoot(gr_gear_orbit_t *g, double speed, const double *x, const double *v, size_t periods,
+                       double transient_periods, gr_orbit_point_t *orbit, bool *taken, char *why,
+                       size_t why_len, gr_error_t *err) {
+  const size_t n = gr_gear_orbit_problem(g)->n;
+  double *y = gr_calloc(n, sizeof *y, err);
+  if (!y)
+    return GR_E_NOMEM;
+  gr_status st = x ? gr_gear_orbit_state_of(g, speed, x, v, y, err)
+                   : gr_gear_orbit_start(g, speed, START_REVS, y, err);
+  if (st != GR_OK) {
+    free(y);
+    return st;
+  }
+  const gr_orbit_newton_t newton = {.tol = 1e-9, .max_iter = x ? CONTINUED_ITERATIONS : START_ITERATIONS};
+  const gr_orbit_problem_t *pb = gr_gear_orbit_problem(g);
+  st = gr_orbit_shoot(pb, periods, speed, y, &newton, orbit, err);
+  if (st != GR_OK) {
+    free(y);
+    return st;
+  }
+  /* What the transient would leave of the start's distance from the orbit, relative to the size of
+   * the motion (the problem's scales), in logs: max |mu|^T underflows long before it matters. */
+  double distance = 0;
+  for (size_t i = 0; i < n; ++i)
+    distance = fmax(distance, fabs(y[i] - orbit->y[i]) / pb->scale[i]);
+  free(y);
+  const double log_left =
+      transient_periods / (double)periods * log(orbit->max_abs_mu) + log(fmax(distance, 1e-300));
+  *taken = orbit->max_abs_mu < 1 && log_left <= log(RESIDUAL);
+  if (!*taken && orbit->max_abs_mu >= 1)
+    snprintf(why, why_len, "orbit max |mu| %.6f: unstable", orbit->max_abs_mu);
+  else if (!*taken)
+    snprintf(why, why_len, "orbit max |mu| %.6f: the transient would leave %.2g of the start's distance %.2g",
+             orbit->max_abs_mu, exp(log_left) / fmax(distance, 1e-300), distance);
+  return GR_OK;
+}
+
+/* Revolutions of the record's cycle: the fewest stroboscopic periods (section_revs each) that hold a
+ * whole number of the orbit's periods (period_revs each); 0 when none up to 64 does. */
+static size_t record_cycle(double period_revs, double section_revs) {
+  for (size_t k = 1; k <= 64; ++k) {
+    const double q = (double)k * section_revs / period_revs;
+    if (fabs(q - round(q)) < 1e-9 * q)
+      return k;
+  }
+  return 0;
+}
+
+/* A multiplier below -1 leads the instability: the orbit of twice the period is born there. */
+static bool doubling(const gr_orbit_point_t *o) {
+  return o->n && o->mu_im[0] == 0 && o->mu_re[0] < -1;
+}
+
+gr_status gr__sweep_orbit_point(const gr_system_t *sys, const gr_model_t *model, const gr_sweep_request_t *req,
+                                const gr_simulate_request_t *sr, double section_revs, size_t *periods,
+                                gr_simulation_t *out, bool *taken, size_t *strobe_period, char *note,
+                                size_t note_len) {
+  *taken = false;
+  *strobe_period = 0;
+  note[0] = '\0';
+  struct timespec t0, t1;
+  clock_gettime(CLOCK_MONOTONIC, &t0);
+  gr_error_t err;
+  gr_error_init(&err);
+  gr_gear_orbit_opts_t opt = gr_gear_orbit_opts_default();
+  /* The orbit of the discrete map the simulation would iterate: the same RK4 step. */
+  if (sr->solver.kind == GR_SOLVER_RK4 && sr->solver.step > 0)
+    opt.h = sr->solver.step;
+  snprintf(opt.probe, sizeof opt.probe, "%s", req->probe);
+  gr_gear_orbit_t *g = NULL;
+  gr_orbit_point_t orbit;
+  memset(&orbit, 0, sizeof orbit);
+  gr_status st = gr_gear_orbit_create(sys, model, &opt, &g, &err);
+  const double least = st == GR_OK ? gr_gear_orbit_period_revs(g) : 1;
+  const double transient_periods = fmax(sr->transient_revs, 1.0) / least;
+  char why[160] = "";
+  /* The period the last point had first; a period-1 orbit that doubles, or a doubled one that is
+   * gone, is tried with the other. */
+  size_t n_per = *periods == 2 ? 2 : 1;
+  for (int tries = 0; st == GR_OK && tries < 2; ++tries) {
+    gr_orbit_point_free(&orbit);
+    gr_error_init(&err);
+    st = shoot(g, sr->speed, sr->x0, sr->v0, n_per, transient_periods, &orbit, taken, why, sizeof why, &err);
+    const bool other = st == GR_OK ? (!*taken && (n_per == 2 || doubling(&orbit))) : (n_per == 2);
+    if (st == GR_E_NOMEM || *taken || !other)
+      break;
+    if (st != GR_OK && st != GR_E_NOMEM)
+      st = GR_OK;
+    n_per = 3 - n_per;
+  }
+  const size_t cycle = st == GR_OK && *taken ? record_cycle((double)n_per * least, section_revs) : 0;
+  if (st == GR_OK && *taken && !cycle) {
+    *taken = false;
+    snprintf(why, sizeof why, "no whole number of revolutions holds the orbit's period");
+  }
+  gr_simulation_t one;
+  memset(&one, 0, sizeof one);
+  double *x = NULL, *v = NULL;
+  if (st == GR_OK && *taken) {
+    const size_t n_dof = model->n_dof;
+    x = gr_calloc(n_dof, sizeof *x, &err);
+    v = gr_calloc(n_dof, sizeof *v, &err);
+    if (!x || !v) {
+      st = GR_E_NOMEM;
+    } else {
+      gr_gear_orbit_physical(g, orbit.y, x, v);
+      gr_simulate_request_t r1 = *sr;
+      r1.x0 = x;
+      r1.v0 = v;
+      r1.transient_revs = 0;
+      r1.revs = (double)cycle * section_revs;
+      /* The orbit is the full model's; its cycle is integrated on the same model and step. */
+      r1.full_model = true;
+      r1.solver.kind = GR_SOLVER_RK4;
+      r1.solver.step = opt.h;
+      st = gr_simulate(sys, model, &r1, &one, &err);
+      if (st == GR_OK)
+        st = repeat_cycle(&one, (size_t)sr->samples_per_rev, (size_t)llround(r1.revs), sr->revs, out, &err);
+      gr_simulation_free(&one);
+    }
+  }
+  *taken = *taken && st == GR_OK;
+  if (*taken) {
+    *periods = n_per;
+    *strobe_period = cycle;
+    snprintf(note, note_len, "orbit of %zu %s by shooting: max |mu| %.4f, %zu Newton steps; record = its cycle "
+             "repeated",
+             n_per, least < 1 ? (n_per > 1 ? "mesh periods" : "mesh period") : (n_per > 1 ? "forcing periods" : "forcing period"),
+             orbit.max_abs_mu, orbit.iterations);
+  } else if (st == GR_OK) {
+    snprintf(note, note_len, "simulated (%s)", why);
+  } else {
+    snprintf(note, note_len, "simulated (shooting: %.*s)", (int)note_len - 40, err.text);
+  }
+  clock_gettime(CLOCK_MONOTONIC, &t1);
+  if (*taken)
+    out->wall_seconds = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+  free(x);
+  free(v);
+  gr_orbit_point_free(&orbit);
+  gr_gear_orbit_free(g);
+  return st == GR_E_NOMEM ? GR_E_NOMEM : GR_OK;
+}
