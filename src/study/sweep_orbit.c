@@ -14,9 +14,9 @@
 
 #include <math.h>
 #include <stdio.h>
-#include <time.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 /* The orbit is taken when the transient would bring the start within this fraction of the motion's
  * size of it: far below the 1 % of the spread by which a bifurcation diagram's samples are compared. */
@@ -87,8 +87,8 @@ static gr_status shoot(gr_gear_orbit_t *g, double speed, const double *x, const 
   double *y = gr_calloc(n, sizeof *y, err);
   if (!y)
     return GR_E_NOMEM;
-  gr_status st = x ? gr_gear_orbit_state_of(g, speed, x, v, y, err)
-                   : gr_gear_orbit_start(g, speed, START_REVS, y, err);
+  gr_status st =
+      x ? gr_gear_orbit_state_of(g, speed, x, v, y, err) : gr_gear_orbit_start(g, speed, START_REVS, y, err);
   if (st != GR_OK) {
     free(y);
     return st;
@@ -133,10 +133,10 @@ static bool doubling(const gr_orbit_point_t *o) {
   return o->n && o->mu_im[0] == 0 && o->mu_re[0] < -1;
 }
 
-gr_status gr__sweep_orbit_point(const gr_system_t *sys, const gr_model_t *model, const gr_sweep_request_t *req,
-                                const gr_simulate_request_t *sr, double section_revs, size_t *periods,
-                                gr_simulation_t *out, bool *taken, size_t *strobe_period, char *note,
-                                size_t note_len) {
+gr_status gr__sweep_orbit_point(const gr_system_t *sys, const gr_model_t *model,
+                                const gr_sweep_request_t *req, const gr_simulate_request_t *sr,
+                                double section_revs, size_t *periods, gr_simulation_t *out, bool *taken,
+                                size_t *strobe_period, char *note, size_t note_len) {
   *taken = false;
   *strobe_period = 0;
   note[0] = '\0';
@@ -205,9 +205,12 @@ gr_status gr__sweep_orbit_point(const gr_system_t *sys, const gr_model_t *model,
   if (*taken) {
     *periods = n_per;
     *strobe_period = cycle;
-    snprintf(note, note_len, "orbit of %zu %s by shooting: max |mu| %.4f, %zu Newton steps; record = its cycle "
+    snprintf(note, note_len,
+             "orbit of %zu %s by shooting: max |mu| %.4f, %zu Newton steps; record = its cycle "
              "repeated",
-             n_per, least < 1 ? (n_per > 1 ? "mesh periods" : "mesh period") : (n_per > 1 ? "forcing periods" : "forcing period"),
+             n_per,
+             least < 1 ? (n_per > 1 ? "mesh periods" : "mesh period")
+                       : (n_per > 1 ? "forcing periods" : "forcing period"),
              orbit.max_abs_mu, orbit.iterations);
   } else if (st == GR_OK) {
     snprintf(note, note_len, "simulated (%s)", why);
