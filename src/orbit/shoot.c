@@ -240,9 +240,12 @@ gr_status gr__orbit_correct(gr__orbit_ws_t *w, double *u, double p_fixed, const 
   if (flag < 0) {
     double fnorm = NAN;
     KINGetFuncNorm(kin, &fnorm);
+    /* SUNDIALS 6 returns the flag's name in a malloc'd string. */
+    char *name = KINGetReturnFlagName(flag);
     st = gr_error_add(err, k.fail != GR_OK ? k.fail : GR_E_NUMERIC,
                       "orbit: Newton did not converge (KINSOL %s after %ld iterations, scaled residual %.3g)",
-                      KINGetReturnFlagName(flag), nni, fnorm);
+                      name ? name : "failure", nni, fnorm);
+    free(name);
     goto done;
   }
   memcpy(u, N_VGetArrayPointer(uv), m * sizeof *u);
