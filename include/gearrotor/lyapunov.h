@@ -49,6 +49,9 @@ extern "C" {
 typedef gr_status (*gr_ode_rhs_fn)(double t, const double *y, double *f, void *ctx);
 /* Jacobian dF/dy at (t, y): n x n column-major, jac[i + j n] = dF_i / dy_j. */
 typedef gr_status (*gr_ode_jac_fn)(double t, const double *y, double *jac, void *ctx);
+/* K = (dF/dy at (t, y)) P for an n x n P, both column-major: for a Jacobian whose structure makes the
+ * product cheaper than jac and a dense product (the monodromy's tangent stages, gr_orbit_rk4_flow). */
+typedef gr_status (*gr_ode_jac_prod_fn)(double t, const double *y, const double *P, double *K, void *ctx);
 /* Next time-known discontinuity in the open interval (t, t_end); any value outside it (or NaN)
  * means "none in this step". */
 typedef double (*gr_ode_next_event_fn)(double t, double t_end, void *ctx);
@@ -60,6 +63,7 @@ typedef struct {
   size_t n;                        /* state dimension, >= 1 */
   gr_ode_rhs_fn rhs;               /* required */
   gr_ode_jac_fn jac;               /* required for the tangent method, unused by two-trajectory */
+  gr_ode_jac_prod_fn jac_prod;     /* optional (NULL): J P without forming the dense product */
   gr_ode_next_event_fn next_event; /* optional (NULL) */
   gr_ode_guard_fn guard;           /* optional (NULL) */
   size_t n_guards;                 /* number of switching functions when guard != NULL (<= 64) */

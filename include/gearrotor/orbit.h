@@ -52,6 +52,11 @@ typedef struct {
   double tol;      /* scaled residual max |R_i| / scale_i to reach (0: 1e-9) */
   size_t max_iter; /* Newton iterations (0: 20) */
   double dp;       /* central-difference step of dR/dp, in p_scale units (0: 1e-6) */
+  /* The monodromy of a nearby orbit (n x n, column-major, the same number of periods), e.g. the last
+   * point's of a sweep: Newton's first Jacobian, kept while it converges (chord iterations, each a
+   * flow without variational equations) and refreshed when it stalls. NULL: exact Newton. Shooting
+   * only (not the continuation's corrector). */
+  const double *mono_guess;
 } gr_orbit_newton_t;
 
 /* One periodic orbit: its Poincare point, multipliers and probe values. */
@@ -68,6 +73,7 @@ typedef struct {
   size_t iterations; /* Newton iterations it took */
   double *probes;    /* n_probes values (NULL when none) */
   size_t n_probes;
+  double *mono; /* n x n monodromy at the orbit, column-major: from gr_orbit_shoot only (else NULL) */
 } gr_orbit_point_t;
 
 void gr_orbit_point_free(gr_orbit_point_t *pt);

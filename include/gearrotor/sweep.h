@@ -95,6 +95,8 @@ typedef struct {
   const char *journal; /* with origin: folder where each finished chunk is kept durably (NULL: none) */
   bool resume;         /* reuse the journal's chunks of this very sweep (same study text and request) */
   const volatile sig_atomic_t *interrupt; /* nonzero: stop after the points in flight (GR_E_IO) */
+  bool spill; /* move each finished chunk's Poincare samples and waterfall rows to a temporary file, so
+                 that memory holds only the chunks in flight (read them with gr_sweep_point_samples) */
 } gr_sweep_request_t;
 
 /* A request from the study's solver and simulate sections, sweeping from..to with step. */
@@ -137,7 +139,14 @@ typedef struct {
   double strobe_period_revs; /* driver revolutions between stroboscopic samples at the first point */
   size_t waterfall_bins;
   size_t n_chunks, resumed_chunks; /* chunks of the sweep, and those this process read from the journal */
+  struct gr_sweep_spill *spill;    /* where spilled samples are kept (NULL: all in memory) */
 } gr_sweep_t;
+
+/* The Poincare samples, their rates (NULL when the probe has none) and the waterfall row (NULL for a
+ * failed point) of point k, from memory or read back from the spill file (gr_sweep_request_t.spill).
+ * The pointers stay valid until the next call on the same sweep or gr_sweep_free. */
+gr_status gr_sweep_point_samples(const gr_sweep_t *sweep, size_t k, const double **strobe,
+                                 const double **rate, const double **waterfall, gr_error_t *err);
 
 /* Driver revolutions of the least common period of the periodic forcing: 1 when only the driver
  * and the mesh force the system (the mesh period divides a driver revolution), z2/gcd(z1, z2) per

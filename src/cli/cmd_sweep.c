@@ -353,35 +353,53 @@ static void write_points(FILE *f, const result_t *r) {
     }
 }
 
-static void write_strobe(FILE *f, const result_t *r) {
+/* The samples of a point (in memory or read back from the sweep's spill file); false with the reason
+ * on stderr when they cannot be read. */
+static bool samples(const gr_sweep_t *sw, size_t k, const double **strobe, const double **rate,
+                    const double **waterfall) {
+  gr_error_t err;
+  gr_error_init(&err);
+  if (gr_sweep_point_samples(sw, k, strobe, rate, waterfall, &err) == GR_OK)
+    return true;
+  fprintf(stderr, "gearrotor sweep: error: %s\n", err.text);
+  return false;
+}
+
+static bool write_strobe(FILE *f, const result_t *r) {
   fprintf(f, "direction,%s [%s],speed_rpm,section,index,%s [%s],%s rate [%s]\n", r->param, r->range->unit,
           r->sw[0].probe, r->sw[0].unit, r->sw[0].probe, r->sw[0].rate_unit);
   for (size_t s = 0; s < r->n_sweeps; ++s)
     for (size_t k = 0; k < r->sw[s].n_points; ++k) {
       const gr_sweep_point_t *p = &r->sw[s].points[k];
-      for (size_t i = 0; i < p->n_strobe; ++i) {
+      const double *strobe, *rate, *waterfall;
+      if (!samples(&r->sw[s], k, &strobe, &rate, &waterfall))
+        return false;
+      for (size_t i = 0; strobe && i < p->n_strobe; ++i) {
         fprintf(f, "%s,%.9g,%.6f,%s,%zu,%.9g", direction_name(r->n_sweeps, s, r->direction),
                 display_value(r->range, p->value), p->speed * GR_RPM_PER_RAD_S,
-                gr_section_kind_name(p->section), i, p->strobe[i]);
-        csv_num(f, p->strobe_rate ? p->strobe_rate[i] : NAN);
+                gr_section_kind_name(p->section), i, strobe[i]);
+        csv_num(f, rate ? rate[i] : NAN);
         fputc('\n', f);
       }
     }
+  return true;
 }
 
-static void write_waterfall(FILE *f, const result_t *r) {
+static bool write_waterfall(FILE *f, const result_t *r) {
   fprintf(f, "direction,%s [%s],speed_rpm,frequency_hz,amplitude [%s]\n", r->param, r->range->unit,
           r->sw[0].unit);
   for (size_t s = 0; s < r->n_sweeps; ++s)
     for (size_t k = 0; k < r->sw[s].n_points; ++k) {
       const gr_sweep_point_t *p = &r->sw[s].points[k];
-      if (!p->waterfall)
-        continue;
-      for (size_t b = 0; b < r->sw[s].waterfall_bins; ++b)
+      const double *strobe, *rate, *waterfall;
+      if (!samples(&r->sw[s], k, &strobe, &rate, &waterfall))
+        return false;
+      for (size_t b = 0; waterfall && b < r->sw[s].waterfall_bins; ++b)
         fprintf(f, "%s,%.9g,%.6f,%.6g,%.6g\n", direction_name(r->n_sweeps, s, r->direction),
                 display_value(r->range, p->value), p->speed * GR_RPM_PER_RAD_S,
-                ((double)b + 0.5) * p->waterfall_df, p->waterfall[b]);
+                ((double)b + 0.5) * p->waterfall_df, waterfall[b]);
     }
+  return true;
 }
 
 /* Values in a unit the reader knows: probe values in metres are shown in um, as the paper does. */
@@ -556,8 +574,8 @@ static int write_outputs(const char *dir, const result_t *a, const result_t *b, 
   bool ok = true;
   FILE *f;
   ok = ok && (f = open_in(tmp, "points.csv")) && (write_points(f, a), close_ok(f));
-  ok = ok && (f = open_in(tmp, "strobe.csv")) && (write_strobe(f, a), close_ok(f));
-  ok = ok && (f = open_in(tmp, "waterfall.csv")) && (write_waterfall(f, a), close_ok(f));
+  ok = ok && (f = open_in(tmp, "strobe.csv")) && close_ok(write_strobe(f, a) ? f : (fclose(f), NULL));
+  ok = ok && (f = open_in(tmp, "waterfall.csv")) && close_ok(write_waterfall(f, a) ? f : (fclose(f), NULL));
   FILE *csv = ok ? open_in(tmp, "bands.csv") : NULL, *md = ok ? open_in(tmp, "bands.md") : NULL;
   if (csv && md)
     for (size_t s = 0; s < a->n_sweeps; ++s) {
@@ -569,7 +587,7 @@ static int write_outputs(const char *dir, const result_t *a, const result_t *b, 
   ok = ok && write_figures(tmp, a);
   if (b) {
     ok = ok && (f = open_in(tmp, "points-b.csv")) && (write_points(f, b), close_ok(f));
-    ok = ok && (f = open_in(tmp, "strobe-b.csv")) && (write_strobe(f, b), close_ok(f));
+    ok = ok && (f = open_in(tmp, "strobe-b.csv")) && close_ok(write_strobe(f, b) ? f : (fclose(f), NULL));
     ok = ok && (f = open_in(tmp, "bands-b.md")) && (write_bands(NULL, f, b, 0), close_ok(f));
     csv = ok ? open_in(tmp, "compare.csv") : NULL;
     md = ok ? open_in(tmp, "compare.md") : NULL;
@@ -597,7 +615,11 @@ static int write_outputs(const char *dir, const result_t *a, const result_t *b, 
   return rc;
 }
 
-static json_t *point_json(const result_t *r, size_t s, const gr_sweep_point_t *p) {
+static json_t *point_json(const result_t *r, size_t s, size_t k) {
+  const gr_sweep_point_t *p = &r->sw[s].points[k];
+  const double *strobe = NULL, *strobe_rate = NULL, *waterfall = NULL;
+  if (!samples(&r->sw[s], k, &strobe, &strobe_rate, &waterfall))
+    strobe = strobe_rate = NULL;
   json_t *o = json_object(), *st = json_array(), *peaks = json_array();
   json_object_set_new(o, "direction", json_string(direction_name(r->n_sweeps, s, r->direction)));
   json_object_set_new(o, "value", json_real(display_value(r->range, p->value)));
@@ -630,12 +652,12 @@ static json_t *point_json(const result_t *r, size_t s, const gr_sweep_point_t *p
       json_array_append_new(peaks, pk);
     }
     json_t *rate = json_array();
-    for (size_t i = 0; i < p->n_strobe; ++i) {
-      json_array_append_new(st, json_real(p->strobe[i]));
-      if (p->strobe_rate)
-        json_array_append_new(rate, json_real(p->strobe_rate[i]));
+    for (size_t i = 0; strobe && i < p->n_strobe; ++i) {
+      json_array_append_new(st, json_real(strobe[i]));
+      if (strobe_rate)
+        json_array_append_new(rate, json_real(strobe_rate[i]));
     }
-    if (p->strobe_rate)
+    if (strobe_rate)
       json_object_set_new(o, "poincare_rate", rate);
     else
       json_decref(rate);
@@ -661,7 +683,7 @@ static void print_json(const char *study, const result_t *a, const result_t *b) 
     json_t *pts = json_array();
     for (size_t s = 0; s < rs[w]->n_sweeps; ++s)
       for (size_t k = 0; k < rs[w]->sw[s].n_points; ++k)
-        json_array_append_new(pts, point_json(rs[w], s, &rs[w]->sw[s].points[k]));
+        json_array_append_new(pts, point_json(rs[w], s, k));
     json_object_set_new(root, keys[w], pts);
   }
   json_dumpf(root, stdout, JSON_INDENT(2) | JSON_REAL_PRECISION(10));
@@ -721,6 +743,7 @@ static int run_sweeps(const sweep_args_t *a, const range_t *range, const char *f
   req.jobs = a->jobs > 0 ? (int)a->jobs : gr_cli_default_jobs();
   req.section = a->section;
   req.method = a->method;
+  req.spill = true;
   req.section_revs = a->section_revs;
   req.lyapunov_revs = a->lyapunov_revs;
   req.lyapunov_step = a->lyapunov_step;

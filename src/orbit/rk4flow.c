@@ -72,11 +72,16 @@ static gr_status rk_step(rk_t *w, double t, double h, const double *y, const dou
       return st;
     if (!P)
       continue;
-    if ((st = w->ode->jac(ts, w->ys, w->J, w->ode->ctx)) != GR_OK)
-      return st;
     memcpy(w->Ps, P, n * n * sizeof *P);
     if (s > 0)
       cblas_daxpy(ni * ni, c[s] * h, w->K[s - 1], 1, w->Ps, 1);
+    if (w->ode->jac_prod) {
+      if ((st = w->ode->jac_prod(ts, w->ys, w->Ps, w->K[s], w->ode->ctx)) != GR_OK)
+        return st;
+      continue;
+    }
+    if ((st = w->ode->jac(ts, w->ys, w->J, w->ode->ctx)) != GR_OK)
+      return st;
     cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, ni, ni, ni, 1.0, w->J, ni, w->Ps, ni, 0.0, w->K[s],
                 ni);
   }
@@ -166,7 +171,7 @@ static gr_status guarded_step(rk_t *w, double t, double h, double *y, double *P,
 
 gr_status gr_orbit_rk4_flow(const gr_ode_t *ode, double t0, double t1, size_t n_steps, double *y,
                             double *mono, gr_error_t *err) {
-  if (!ode || !ode->rhs || ode->n == 0 || n_steps == 0 || !(t1 > t0) || (mono && !ode->jac))
+  if (!ode || !ode->rhs || ode->n == 0 || n_steps == 0 || !(t1 > t0) || (mono && !ode->jac && !ode->jac_prod))
     return gr_error_add(err, GR_E_INPUT,
                         "orbit rk4: needs an ODE with rhs (and jac for the monodromy), "
                         "t1 > t0 and n_steps >= 1");

@@ -20,6 +20,7 @@ void gr_orbit_point_free(gr_orbit_point_t *pt) {
   free(pt->mu_re);
   free(pt->mu_im);
   free(pt->probes);
+  free(pt->mono);
   memset(pt, 0, sizeof *pt);
 }
 
@@ -55,6 +56,7 @@ gr_status gr__orbit_ws_init(gr__orbit_ws_t *w, const gr_orbit_problem_t *pb, siz
   w->newton.tol = newton && newton->tol > 0 ? newton->tol : 1e-9;
   w->newton.max_iter = newton && newton->max_iter ? newton->max_iter : 20;
   w->newton.dp = newton && newton->dp > 0 ? newton->dp : 1e-6;
+  w->newton.mono_guess = newton ? newton->mono_guess : NULL;
   const size_t n1 = n + 1;
   if (!(w->scale = gr_calloc(n, sizeof(double), err)) || !(w->uscale = gr_calloc(n, sizeof(double), err)) ||
       !(w->y = gr_calloc(n, sizeof(double), err)) || !(w->yN = gr_calloc(n, sizeof(double), err)) ||
@@ -100,6 +102,9 @@ gr_status gr__orbit_map(gr__orbit_ws_t *w, double p, const double *y, double *yN
 
 /* ---- KINSOL callbacks ---- */
 
+/* Chord iterations between refreshes of a guessed Jacobian. */
+#define CHORD_SETUP_CALLS 10
+
 typedef struct {
   gr__orbit_ws_t *w;
   double p_fixed;
@@ -107,6 +112,7 @@ typedef struct {
   double *ybuf; /* n: unscaled state of the iterate */
   gr_error_t *err;
   gr_status fail;
+  const double *mono_guess; /* served at the first setup instead of a flow (NULL: none or used) */
 } kin_user_t;
 
 static void unscale(const gr__orbit_ws_t *w, const double *u, double *y) {
@@ -177,7 +183,13 @@ static int kin_jac(N_Vector uv, N_Vector fv, SUNMatrix Jm, void *user, N_Vector 
   const size_t n = w->n;
   const double p = k->tan ? u[n] * w->p_scale : k->p_fixed;
   unscale(w, u, k->ybuf);
-  gr_status st = gr__orbit_map(w, p, k->ybuf, w->yN, true, k->err);
+  gr_status st = GR_OK;
+  if (k->mono_guess) {
+    memcpy(w->mono, k->mono_guess, n * n * sizeof *w->mono);
+    k->mono_guess = NULL;
+  } else {
+    st = gr__orbit_map(w, p, k->ybuf, w->yN, true, k->err);
+  }
   if (st == GR_OK && k->tan)
     st = param_derivative(w, p, k->ybuf, k->err);
   if (st != GR_OK)
@@ -208,7 +220,13 @@ gr_status gr__orbit_correct(gr__orbit_ws_t *w, double *u, double p_fixed, const 
   SUNLinearSolver LS = NULL;
   void *kin = NULL;
   gr_status st = GR_OK;
-  kin_user_t k = {.w = w, .p_fixed = p_fixed, .tan = tan, .upred = upred, .err = err, .fail = GR_OK};
+  kin_user_t k = {.w = w,
+                  .p_fixed = p_fixed,
+                  .tan = tan,
+                  .upred = upred,
+                  .err = err,
+                  .fail = GR_OK,
+                  .mono_guess = tan ? NULL : w->newton.mono_guess};
   k.ybuf = gr_calloc(w->n, sizeof(double), err);
   *iterations = 0;
   if (!k.ybuf)
@@ -223,10 +241,13 @@ gr_status gr__orbit_correct(gr__orbit_ws_t *w, double *u, double p_fixed, const 
   memcpy(N_VGetArrayPointer(uv), u, m * sizeof *u);
   N_VConst(1.0, ones);
   /* Exact Newton: the monodromy is refreshed at every iterate (KINSetMaxSetupCalls 1), as the orbit's
-   * Jacobian changes along the line search's path far more than the cost of recomputing it. */
+   * Jacobian changes along the line search's path far more than the cost of recomputing it. Given a
+   * nearby orbit's monodromy, chord iterations instead: one flow each, against one with n tangent
+   * columns; KINSOL refreshes the Jacobian when they stall. */
   if (KINInit(kin, kin_residual, uv) != KIN_SUCCESS || KINSetUserData(kin, &k) != KIN_SUCCESS ||
       KINSetLinearSolver(kin, LS, J) != KIN_SUCCESS || KINSetJacFn(kin, kin_jac) != KIN_SUCCESS ||
-      KINSetMaxSetupCalls(kin, 1) != KIN_SUCCESS || KINSetFuncNormTol(kin, w->newton.tol) != KIN_SUCCESS ||
+      KINSetMaxSetupCalls(kin, k.mono_guess ? CHORD_SETUP_CALLS : 1) != KIN_SUCCESS ||
+      KINSetFuncNormTol(kin, w->newton.tol) != KIN_SUCCESS ||
       KINSetScaledStepTol(kin, 1e-15) != KIN_SUCCESS ||
       KINSetNumMaxIters(kin, (long)w->newton.max_iter) != KIN_SUCCESS ||
       KINSetErrHandlerFn(kin, kin_quiet, NULL) != KIN_SUCCESS) {
@@ -439,9 +460,14 @@ gr_status gr_orbit_shoot(const gr_orbit_problem_t *pb, size_t periods, double p,
   st = gr__orbit_correct(&w, u, p, NULL, NULL, &iters, err);
   if (st == GR_OK)
     st = gr__orbit_linearize(&w, u, out, err);
-  if (st == GR_OK)
+  if (st == GR_OK && !(out->mono = gr_calloc(pb->n * pb->n, sizeof *out->mono, err))) {
+    gr_orbit_point_free(out);
+    st = GR_E_NOMEM;
+  }
+  if (st == GR_OK) {
+    memcpy(out->mono, w.mono, pb->n * pb->n * sizeof *out->mono);
     out->iterations = iters;
-  else
+  } else
     gr_error_add(err, st, "orbit: shooting for the %zu-period orbit at p = %.9g failed", w.periods, p);
   free(u);
   gr__orbit_ws_free(&w);

@@ -200,11 +200,20 @@ static gr_status bifurcation(const gr_sweep_t *sw, size_t n_sweeps, const gr_swe
   const double scale = probe_scale(sw[0].unit);
   size_t i = 0;
   for (size_t s = 0; s < n_sweeps; ++s)
-    for (size_t k = 0; k < sw[s].n_points; ++k)
-      for (size_t j = 0; j < sw[s].points[k].n_strobe; ++j) {
-        x[i] = ax->display(ax, sw[s].points[k].value);
-        y[i++] = scale * sw[s].points[k].strobe[j];
+    for (size_t k = 0; k < sw[s].n_points; ++k) {
+      const double *strobe, *rate, *row;
+      gr_status st = gr_sweep_point_samples(&sw[s], k, &strobe, &rate, &row, err);
+      if (st != GR_OK) {
+        free(x);
+        free(y);
+        return st;
       }
+      for (size_t j = 0; strobe && j < sw[s].points[k].n_strobe; ++j) {
+        x[i] = ax->display(ax, sw[s].points[k].value);
+        y[i++] = scale * strobe[j];
+      }
+    }
+  n = i;
   char ylabel[160], title[200], base[GR_PATH_MAX + 32];
   const char *section = sw[0].n_points ? gr_section_kind_name(sw[0].points[0].section) : "";
   snprintf(ylabel, sizeof ylabel, "%s at the Poincaré section (%s)", sw[0].probe, probe_unit(sw[0].unit));
@@ -239,12 +248,17 @@ static gr_status waterfall(const gr_sweep_t *sw, const gr_sweep_figure_axis_t *a
   /* One frequency grid for all points: the finest bin width, up to the highest top. */
   double df = INFINITY, top = 0;
   size_t n_speed = 0;
-  for (size_t k = 0; k < sw->n_points; ++k)
-    if (sw->points[k].waterfall) {
+  for (size_t k = 0; k < sw->n_points; ++k) {
+    const double *strobe, *rate, *row;
+    gr_status st = gr_sweep_point_samples(sw, k, &strobe, &rate, &row, err);
+    if (st != GR_OK)
+      return st;
+    if (row) {
       df = fmin(df, sw->points[k].waterfall_df);
       top = fmax(top, sw->points[k].waterfall_df * (double)sw->waterfall_bins);
       ++n_speed;
     }
+  }
   if (!n_speed || !(df > 0))
     return GR_OK;
   size_t n_freq = (size_t)ceil(top / df);
@@ -264,14 +278,23 @@ static gr_status waterfall(const gr_sweep_t *sw, const gr_sweep_figure_axis_t *a
   const double scale = probe_scale(sw->unit);
   size_t row = 0;
   for (size_t i = 0; i < sw->n_points; ++i) {
-    const gr_sweep_point_t *p = &sw->points[down ? sw->n_points - 1 - i : i];
-    if (!p->waterfall)
+    const size_t k = down ? sw->n_points - 1 - i : i;
+    const gr_sweep_point_t *p = &sw->points[k];
+    const double *strobe, *rate, *wf;
+    gr_status st = gr_sweep_point_samples(sw, k, &strobe, &rate, &wf, err);
+    if (st != GR_OK) {
+      free(speed);
+      free(freq);
+      free(amp);
+      return st;
+    }
+    if (!wf)
       continue;
     speed[row] = ax->display(ax, p->value);
     for (size_t b = 0; b < sw->waterfall_bins; ++b) {
       const size_t c = (size_t)(((double)b + 0.5) * p->waterfall_df / df);
       if (c < n_freq)
-        amp[row * n_freq + c] = fmax(amp[row * n_freq + c], scale * p->waterfall[b]);
+        amp[row * n_freq + c] = fmax(amp[row * n_freq + c], scale * wf[b]);
     }
     ++row;
   }

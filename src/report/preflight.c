@@ -3,6 +3,7 @@
  * an hour of sweeps. */
 #include "gearrotor/render.h"
 #include "gearrotor/report.h"
+#include "gearrotor/sweep.h"
 #include "gearrotor/template.h"
 
 #include <errno.h>
@@ -143,12 +144,16 @@ void gr_report_estimate(const gr_system_t *sys, int jobs, gr_run_estimate_t *out
   for (size_t i = 0; i < a->n_sweeps; ++i) {
     const gr_sweep_spec_t *s = &a->sweeps[i];
     const double revs = s->revs > 0 ? s->revs : sys->simulate.revs, n = (double)sweep_points(s);
-    /* Every point keeps its Poincare samples (value and rate, one per revolution at most) and its
-     * waterfall row until the report is written; each worker holds one point's time record. */
-    points_memory += cases * n * (2 * 8 * revs + WATERFALL_BYTES);
+    /* Every point keeps its scalars and evidence; its Poincare samples (value and rate, one per
+     * revolution at most) and waterfall row stay in memory only while its chunk is in flight, then
+     * go to the spill file, and come back for the bifurcation figure's arrays (x and y per sample).
+     * Each worker holds one point's time record. */
+    const double chunk = s->chunk > 0 ? s->chunk : 8, samples = 2 * 8 * revs + WATERFALL_BYTES;
+    points_memory +=
+        cases * n * ((double)sizeof(gr_sweep_point_t) + 2 * 8 * revs) + workers * chunk * samples;
     record = fmax(record, (revs * spr + 1) * PROBES_RECORDED * 8);
     points += cases * n;
-    data += cases * n * (2 * 8 * revs + WATERFALL_BYTES); /* the journal of finished chunks */
+    data += 2 * cases * n * samples; /* the journal of finished chunks, and the spill file */
   }
   out->sweep_points = (size_t)points;
   out->memory = BASE_MEMORY + points_memory + workers * record;

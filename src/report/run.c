@@ -558,6 +558,7 @@ static gr_status run_sweep(run_t *r, const gr_system_t *sys, const gr_model_t *m
   if (spec->lyapunov)
     req.lyapunov_revs = 40;
   req.method = spec->simulate_only ? GR_SWEEP_METHOD_SIMULATE : GR_SWEEP_METHOD_AUTO;
+  req.spill = true;
   req.jobs = r->opt->jobs;
   if (spec->chunk > 0)
     req.chunk_size = (size_t)spec->chunk;

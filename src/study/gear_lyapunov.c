@@ -106,6 +106,30 @@ gr_status gr__gl_jac(double t, const double *y, double *J, void *vctx) {
   return GR_OK;
 }
 
+gr_status gr__gl_jac_prod(double t, const double *y, const double *P, double *K, void *vctx) {
+  gl_ctx_t *c = vctx;
+  const size_t n = c->n, N = 2 * n;
+  const int ni = (int)n, Ni = (int)N;
+  gr_status st = gr__gl_jac(t, y, c->Jbuf, vctx);
+  if (st != GR_OK)
+    return st;
+  /* The acceleration rows are dense: [A B] P, half the work of the whole J P. */
+  cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, ni, Ni, Ni, 1.0, c->Jbuf + n, Ni, P, Ni, 0.0, K + n,
+              Ni);
+  /* The displacement rows are s I on the scaled velocities, minus sigma R on the displacements, and
+   * R = Phi (M Phi)^T has the rank of the rigid-body modes: two thin products instead of an n x n one. */
+  for (size_t j = 0; j < N; ++j)
+    for (size_t i = 0; i < n; ++i)
+      K[i + j * N] = c->s * P[n + i + j * N];
+  if (c->R && c->sigma != 0 && c->n_rb) {
+    const int r = (int)c->n_rb;
+    cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, r, Ni, ni, 1.0, c->MPhi, ni, P, Ni, 0.0, c->Tbuf, r);
+    cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, ni, Ni, r, -c->sigma, c->Phi, ni, c->Tbuf, r, 1.0,
+                K, Ni);
+  }
+  return GR_OK;
+}
+
 /* The constant part of the Jacobian and the list of state-dependent columns. */
 void gr__gl_jac_template(gl_ctx_t *c) {
   const size_t n = c->n, N = 2 * n;
@@ -184,6 +208,8 @@ void gr__gl_ctx_free(gl_ctx_t *c) {
   free(c->MinvC);
   free(c->sub);
   free(c->prod);
+  free(c->Jbuf);
+  free(c->Tbuf);
 }
 
 static void eval_force(void *ctx, double t, const double *x, const double *v, double *out) {
@@ -318,9 +344,11 @@ gr_status gr__gl_build_ctx(const gr_model_t *model, const gr_forces_t *forces, d
   c->MinvC = gr_calloc(nn, sizeof(double), err);
   c->sub = gr_calloc(nn, sizeof(double), err);
   c->prod = gr_calloc(nn, sizeof(double), err);
+  c->Jbuf = gr_calloc(4 * nn, sizeof(double), err);
+  c->Tbuf = gr_calloc(2 * nn, sizeof(double), err);
   if (!c->Minv || !c->A0 || !c->B0 || !c->C || !c->Kt || !c->Ct || !c->tmp || !c->f || !c->w ||
       !c->mesh_index || !c->mesh_lb || !c->bearing_index || !c->bearing_axes || !c->bearing_c || !c->J0 ||
-      !c->cols || !c->MinvC || !c->sub || !c->prod)
+      !c->cols || !c->MinvC || !c->sub || !c->prod || !c->Jbuf || !c->Tbuf)
     return GR_E_NOMEM;
   for (size_t i = 0; i < nn; ++i)
     c->C[i] = model->C_struct[i] + speed * model->G[i];

@@ -25,6 +25,7 @@ typedef struct {
   double *MinvC, *sub, *prod; /* Minv[:, cols] (n x nc), a tangent block (nc x nc), their product */
   double *Kt, *Ct, *tmp;      /* n x n workspace */
   double *f, *w;              /* n workspace */
+  double *Jbuf, *Tbuf;        /* 2n x 2n and n x 2n workspace of gr__gl_jac_prod */
   size_t n_mesh_guards;       /* meshes with a guard pair */
   size_t *mesh_index;         /* mesh of each guard pair */
   double *mesh_lb;
@@ -46,6 +47,8 @@ gr_status gr__gl_rigid_projector(const gr_model_t *model, const double *C, bool 
 void gr__gl_jac_template(gr__gl_ctx_t *c);
 gr_status gr__gl_rhs(double t, const double *y, double *dy, void *vctx);
 gr_status gr__gl_jac(double t, const double *y, double *J, void *vctx);
+/* K = J(t, y) P for a 2n x 2n P, using J's block structure (gr_ode_t.jac_prod). */
+gr_status gr__gl_jac_prod(double t, const double *y, const double *P, double *K, void *vctx);
 void gr__gl_guard(double t, const double *y, double *g, void *vctx);
 void gr__gl_ctx_free(gr__gl_ctx_t *c);
 

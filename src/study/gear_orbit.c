@@ -158,6 +158,7 @@ static gr_status flow(void *ctx, double p, const double *y0, double *y1, double 
   const gr_ode_t ode = {.n = 2 * g->n_dof,
                         .rhs = gr__gl_rhs,
                         .jac = gr__gl_jac,
+                        .jac_prod = gr__gl_jac_prod,
                         .guard = g->n_guards ? gr__gl_guard : NULL,
                         .n_guards = g->n_guards,
                         .ctx = &g->c};

@@ -328,7 +328,7 @@ typedef struct {
   bool have_state;
   gr_probe_t probes[2]; /* the probe and its rate */
   size_t n_probes;
-  size_t orbit_periods; /* forcing periods of the last point's orbit (method AUTO): tried first */
+  gr__orbit_memo_t memo; /* the last point's orbit (method AUTO): its periods and monodromy */
 } point_ctx_t;
 
 /* Simulates one point (up to three times when its record has not settled) and measures it.
@@ -383,7 +383,7 @@ static gr_status run_point(point_ctx_t *c, const gr_sweep_request_t *req, size_t
     }
     bool shot = false;
     if (try_orbit && attempt == 0) {
-      const gr_status os = gr__sweep_orbit_point(sys, model, req, &sr, period, &c->orbit_periods, &sim, &shot,
+      const gr_status os = gr__sweep_orbit_point(sys, model, req, &sr, period, &c->memo, &sim, &shot,
                                                  &strobe_period, orbit_note, sizeof orbit_note);
       if (os != GR_OK)
         return gr_error_add(err, os, "sweep: out of memory shooting the orbit at %.1f rpm",
@@ -591,7 +591,15 @@ static gr_status run_chunk(sweep_job_t *job, size_t j, gr_error_t *err) {
   scratch_free(&s);
   free(c.x);
   free(c.v);
+  gr__orbit_memo_free(&c.memo);
   return st;
+}
+
+/* Once a chunk is journalled (or received), its samples may leave memory. */
+static gr_status spill_chunk(sweep_job_t *job, size_t j, gr_error_t *err) {
+  const size_t first = j * job->lay.chunk;
+  const size_t last = first + job->lay.chunk < job->lay.n ? first + job->lay.chunk : job->lay.n;
+  return gr__spill_points(job->out, first, last, err);
 }
 
 /* A worker takes the next chunk until none is left; which worker runs a chunk changes nothing in it.
@@ -610,6 +618,8 @@ static void *sweep_worker(void *arg) {
     c->status = run_chunk(job, j, &c->err);
     if (c->status == GR_OK && job->journal)
       c->status = gr__journal_save(job->journal, &job->lay, j, c, job->out->points, &c->err);
+    if (c->status == GR_OK)
+      c->status = spill_chunk(job, j, &c->err);
     c->have = true;
     if (c->status != GR_OK) {
       pthread_mutex_lock(&job->lock);
@@ -703,6 +713,7 @@ static gr_status exchange(sweep_job_t *job, int rank, int size, gr_error_t *err)
       break;
     }
     report_chunk(job, j);
+    st = spill_chunk(job, j, err);
   }
   gr__buf_free(&mine);
   gr__buf_free(&all);
@@ -722,6 +733,9 @@ static gr_status plan_chunks(sweep_job_t *job, int rank, int size, gr_error_t *e
       ++job->out->resumed_chunks;
       if (rank == 0)
         report_chunk(job, j);
+      gr_status st = spill_chunk(job, j, err);
+      if (st != GR_OK)
+        return st;
       continue;
     }
     job->todo[job->n_todo++] = j;
@@ -782,8 +796,11 @@ gr_status gr_sweep_run(const gr_system_t *sys, const gr_model_t *model, const gr
   out->waterfall_bins = job.lay.bins;
   out->n_chunks = job.lay.n_chunks;
   snprintf(out->probe, sizeof out->probe, "%s", req->probe);
+  /* Only the process that keeps the result spills; serving ranks send their chunks from memory. */
+  if (req->spill && rank == 0)
+    st = gr__spill_open(out, err);
   bool sent = false;
-  if (size > 1 && rank == 0) {
+  if (st == GR_OK && size > 1 && rank == 0) {
     gr__buf_t msg = {0};
     gr__job_encode(&msg, req, builder != NULL);
     st = msg.failed ? gr_error_add(err, GR_E_NOMEM, "sweep: out of memory")
@@ -824,5 +841,6 @@ void gr_sweep_free(gr_sweep_t *sweep) {
     free(sweep->points[i].waterfall);
   }
   free(sweep->points);
+  gr__spill_close(sweep);
   memset(sweep, 0, sizeof *sweep);
 }

@@ -88,17 +88,33 @@ void gr__job_encode(gr__buf_t *b, const gr_sweep_request_t *req, bool has_builde
 gr_status gr__job_serve(const unsigned char *job, size_t len, int rank, int size, gr__buf_t *out,
                         gr_error_t *err);
 
-/* The orbit path of a point (sweep_orbit.c, method AUTO): shoots the periodic orbit of *periods (1 or
- * 2) forcing periods, then the other, from sr's start (x0 NULL: from a short time response) at
+/* What one point's shooting leaves to the next in a chunk: the periods of its orbit (tried first) and
+ * its monodromy (Newton's first Jacobian there). */
+typedef struct {
+  size_t periods; /* 1 or 2 (0: 1) */
+  double *mono;   /* n x n, NULL before the first orbit */
+  size_t n;
+} gr__orbit_memo_t;
+
+void gr__orbit_memo_free(gr__orbit_memo_t *memo);
+
+/* The orbit path of a point (sweep_orbit.c, method AUTO): shoots the periodic orbit of memo->periods
+ * (1 or 2) forcing periods, then the other, from sr's start (x0 NULL: from a short time response) at
  * sr->speed. When one is the point's steady state it fills out with its record (sr's probes, samples
- * and recorded revolutions), sets *taken, *periods (for the next point) and *strobe_period (the
- * stroboscopic period, in samples every section_revs revolutions, that the record must show). note
- * gets a line for the evidence either way. Only memory failures are returned: any other failure of
- * the shooting just leaves the point to the simulation. */
+ * and recorded revolutions), sets *taken and *strobe_period (the stroboscopic period, in samples
+ * every section_revs revolutions, that the record must show). memo is updated for the next point.
+ * note gets a line for the evidence either way. Only memory failures are returned: any other failure
+ * of the shooting just leaves the point to the simulation. */
 gr_status gr__sweep_orbit_point(const gr_system_t *sys, const gr_model_t *model,
                                 const gr_sweep_request_t *req, const gr_simulate_request_t *sr,
-                                double section_revs, size_t *periods, gr_simulation_t *out, bool *taken,
-                                size_t *strobe_period, char *note, size_t note_len);
+                                double section_revs, gr__orbit_memo_t *memo, gr_simulation_t *out,
+                                bool *taken, size_t *strobe_period, char *note, size_t note_len);
+
+/* The spill file (spill.c): opened for a sweep whose request asks for it (rank 0 or a single
+ * process); gr__spill_points moves the samples of points [first, last) out of memory (thread safe). */
+gr_status gr__spill_open(gr_sweep_t *sweep, gr_error_t *err);
+gr_status gr__spill_points(gr_sweep_t *sweep, size_t first, size_t last, gr_error_t *err);
+void gr__spill_close(gr_sweep_t *sweep);
 
 /* MPI transfer (distribute.c). Rank 0: sends the job to every other rank. */
 gr_status gr__dist_send_job(gr_dist_t *dist, const gr__buf_t *job, gr_error_t *err);

@@ -4,14 +4,15 @@
  * Why it is the same answer: a simulated point that settles on a periodic orbit records that orbit,
  * repeated, to within what is left of the transient. Shooting solves for the orbit directly (Newton
  * on P(y) - y over the least forcing period, orbit.h) from the state the simulation would start
- * from, and its Floquet multipliers say whether the simulation would have reached it: the transient
- * of T forcing periods shrinks the start's distance from the orbit by about max |mu|^T. Only an orbit
- * that the transient would have reached to 1e-3 of the motion's size is taken; everything else is
- * simulated. */
+ * from, and its monodromy M says whether the simulation would have reached it: to first order the
+ * transient of T forcing periods turns the start's deviation from the orbit into M^T times it. Only a
+ * stable orbit that the transient would have reached to 1e-3 of the motion's size is taken;
+ * everything else is simulated. */
 #include "gearrotor/gear_orbit.h"
 #include "gearrotor/sweep.h"
 #include "sweep_internal.h"
 
+#include <cblas.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -24,6 +25,8 @@
 /* Newton iterations from a continued state (the previous point's orbit) and from a short start. */
 #define CONTINUED_ITERATIONS 8
 #define START_ITERATIONS     14
+/* From the last orbit's monodromy: cheap chord iterations, the Jacobian refreshed when they stall. */
+#define CHORD_ITERATIONS 24
 /* Revolutions of time response from the static equilibrium before the first shooting of a chunk. */
 #define START_REVS 2.0
 
@@ -43,11 +46,11 @@ bool gr_sweep_method_parse(const char *text, gr_sweep_method *out) {
   return false;
 }
 
-/* The record of `revs` revolutions from the orbit's `cycle` revolutions (a whole number of its least
- * periods) simulated once and repeated: sample k is sample k mod (cycle spr). */
-static gr_status repeat_cycle(const gr_simulation_t *one, size_t spr, size_t cycle, double revs,
+/* The record of `revs` revolutions from `per` samples of the orbit (a whole number of its periods)
+ * simulated once and repeated: sample k is sample k mod per. */
+static gr_status repeat_cycle(const gr_simulation_t *one, size_t spr, size_t per, double revs,
                               gr_simulation_t *out, gr_error_t *err) {
-  const size_t n_rev = (size_t)llround(revs), per = cycle * spr;
+  const size_t n_rev = (size_t)llround(revs);
   const size_t np = one->n_probes, n = n_rev * spr + 1;
   if (one->n_samples < per + 1)
     return gr_error_add(err, GR_E_NUMERIC, "sweep orbit: the cycle of the orbit has %zu samples, not %zu",
@@ -78,11 +81,45 @@ static gr_status repeat_cycle(const gr_simulation_t *one, size_t spr, size_t cyc
   return GR_OK;
 }
 
+/* What the transient leaves of a deviation dev from the orbit, to first order: dev <- M^maps dev for the
+ * orbit's monodromy M (n x n), by repeated squaring (13 products for 8000 maps). Each component of
+ * the deviation decays at its own multiplier, so this sees that a large start in fast-decaying
+ * directions is gone while a small one along the slowest mode remains. */
+static gr_status transient_left(size_t n, const double *mono, size_t maps, double *dev, gr_error_t *err) {
+  double *p = gr_calloc(n * n, sizeof *p, err), *q = gr_calloc(n * n, sizeof *q, err),
+         *w = gr_calloc(n, sizeof *w, err);
+  if (!p || !q || !w) {
+    free(p);
+    free(q);
+    free(w);
+    return GR_E_NOMEM;
+  }
+  const int ni = (int)n;
+  memcpy(p, mono, n * n * sizeof *p);
+  while (maps) {
+    if (maps & 1) {
+      cblas_dgemv(CblasColMajor, CblasNoTrans, ni, ni, 1.0, p, ni, dev, 1, 0.0, w, 1);
+      memcpy(dev, w, n * sizeof *dev);
+    }
+    maps >>= 1;
+    if (maps) {
+      cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, ni, ni, ni, 1.0, p, ni, p, ni, 0.0, q, ni);
+      double *t = p;
+      p = q;
+      q = t;
+    }
+  }
+  free(p);
+  free(q);
+  free(w);
+  return GR_OK;
+}
+
 /* Shoots the orbit from (x, v), or from a short time response when x is NULL. On GR_OK *taken says
  * whether the orbit is the point's steady state; why names the reason when it is not. */
 static gr_status shoot(gr_gear_orbit_t *g, double speed, const double *x, const double *v, size_t periods,
-                       double transient_periods, gr_orbit_point_t *orbit, bool *taken, char *why,
-                       size_t why_len, gr_error_t *err) {
+                       const gr__orbit_memo_t *memo, double transient_periods, gr_orbit_point_t *orbit,
+                       bool *taken, char *why, size_t why_len, gr_error_t *err) {
   const size_t n = gr_gear_orbit_problem(g)->n;
   double *y = gr_calloc(n, sizeof *y, err);
   if (!y)
@@ -93,32 +130,59 @@ static gr_status shoot(gr_gear_orbit_t *g, double speed, const double *x, const 
     free(y);
     return st;
   }
-  const gr_orbit_newton_t newton = {.tol = 1e-9, .max_iter = x ? CONTINUED_ITERATIONS : START_ITERATIONS};
   const gr_orbit_problem_t *pb = gr_gear_orbit_problem(g);
+  const bool chord = x && memo->mono && memo->n == n && memo->periods == periods;
+  const gr_orbit_newton_t newton = {.tol = 1e-9,
+                                    .max_iter = chord ? CHORD_ITERATIONS
+                                                : x   ? CONTINUED_ITERATIONS
+                                                      : START_ITERATIONS,
+                                    .mono_guess = chord ? memo->mono : NULL};
   st = gr_orbit_shoot(pb, periods, speed, y, &newton, orbit, err);
   if (st != GR_OK) {
     free(y);
     return st;
   }
-  /* What the transient would leave of the start's distance from the orbit, relative to the size of
-   * the motion (the problem's scales), in logs: max |mu|^T underflows long before it matters. */
-  double distance = 0;
-  for (size_t i = 0; i < n; ++i)
-    distance = fmax(distance, fabs(y[i] - orbit->y[i]) / pb->scale[i]);
+  double distance = 0, left = INFINITY;
+  for (size_t i = 0; i < n; ++i) {
+    y[i] -= orbit->y[i];
+    distance = fmax(distance, fabs(y[i]) / pb->scale[i]);
+  }
+  if (orbit->max_abs_mu < 1) {
+    const size_t maps = (size_t)llround(transient_periods / (double)periods);
+    if ((st = transient_left(n, orbit->mono, maps, y, err)) != GR_OK) {
+      free(y);
+      return st;
+    }
+    left = 0;
+    for (size_t i = 0; i < n; ++i)
+      left = fmax(left, fabs(y[i]) / pb->scale[i]);
+  }
   free(y);
-  const double log_left =
-      transient_periods / (double)periods * log(orbit->max_abs_mu) + log(fmax(distance, 1e-300));
-  *taken = orbit->max_abs_mu < 1 && log_left <= log(RESIDUAL);
+  *taken = orbit->max_abs_mu < 1 && left <= RESIDUAL;
   if (!*taken && orbit->max_abs_mu >= 1)
     snprintf(why, why_len, "orbit max |mu| %.6f: unstable", orbit->max_abs_mu);
   else if (!*taken)
-    snprintf(why, why_len, "orbit max |mu| %.6f: the transient would leave %.2g of the start's distance %.2g",
-             orbit->max_abs_mu, exp(log_left) / fmax(distance, 1e-300), distance);
+    snprintf(why, why_len,
+             "orbit max |mu| %.6f: the transient would leave %.2g of the motion (start at %.2g)",
+             orbit->max_abs_mu, left, distance);
   return GR_OK;
 }
 
-/* Revolutions of the record's cycle: the fewest stroboscopic periods (section_revs each) that hold a
- * whole number of the orbit's periods (period_revs each); 0 when none up to 64 does. */
+/* Samples of the record's cycle: the fewest samples (1/spr revolution each) that hold a whole number of
+ * the orbit's periods (period_revs each): 32 for one mesh period of 40 teeth at 256 samples a
+ * revolution, an eighth of a revolution. 0 when none up to 2^20 does. */
+static size_t sample_cycle(double period_revs, size_t spr) {
+  const double per_period = period_revs * (double)spr; /* samples in one orbit period */
+  for (size_t j = 1; j <= ((size_t)1 << 20); ++j) {
+    const double m = (double)j * per_period;
+    if (fabs(m - round(m)) < 1e-9 * m)
+      return (size_t)llround(m);
+  }
+  return 0;
+}
+
+/* The stroboscopic period the record must show: the fewest stroboscopic periods (section_revs each) that hold
+ * a whole number of the orbit's periods (period_revs each); 0 when none up to 64 does. */
 static size_t record_cycle(double period_revs, double section_revs) {
   for (size_t k = 1; k <= 64; ++k) {
     const double q = (double)k * section_revs / period_revs;
@@ -133,10 +197,31 @@ static bool doubling(const gr_orbit_point_t *o) {
   return o->n && o->mu_im[0] == 0 && o->mu_re[0] < -1;
 }
 
+void gr__orbit_memo_free(gr__orbit_memo_t *memo) {
+  free(memo->mono);
+  memset(memo, 0, sizeof *memo);
+}
+
+/* Keeps a converged orbit's monodromy for the next point. */
+static gr_status remember(gr__orbit_memo_t *memo, const gr_orbit_point_t *orbit, gr_error_t *err) {
+  if (!orbit->mono)
+    return GR_OK;
+  if (memo->n != orbit->n) {
+    free(memo->mono);
+    memo->n = 0;
+    if (!(memo->mono = gr_calloc(orbit->n * orbit->n, sizeof *memo->mono, err)))
+      return GR_E_NOMEM;
+    memo->n = orbit->n;
+  }
+  memcpy(memo->mono, orbit->mono, orbit->n * orbit->n * sizeof *memo->mono);
+  memo->periods = orbit->periods;
+  return GR_OK;
+}
+
 gr_status gr__sweep_orbit_point(const gr_system_t *sys, const gr_model_t *model,
                                 const gr_sweep_request_t *req, const gr_simulate_request_t *sr,
-                                double section_revs, size_t *periods, gr_simulation_t *out, bool *taken,
-                                size_t *strobe_period, char *note, size_t note_len) {
+                                double section_revs, gr__orbit_memo_t *memo, gr_simulation_t *out,
+                                bool *taken, size_t *strobe_period, char *note, size_t note_len) {
   *taken = false;
   *strobe_period = 0;
   note[0] = '\0';
@@ -154,15 +239,19 @@ gr_status gr__sweep_orbit_point(const gr_system_t *sys, const gr_model_t *model,
   memset(&orbit, 0, sizeof orbit);
   gr_status st = gr_gear_orbit_create(sys, model, &opt, &g, &err);
   const double least = st == GR_OK ? gr_gear_orbit_period_revs(g) : 1;
-  const double transient_periods = fmax(sr->transient_revs, 1.0) / least;
+  /* The rest of the transient after the start: all of it, or what follows the short time response. */
+  const double transient_periods = fmax(sr->transient_revs - (sr->x0 ? 0.0 : START_REVS), 1.0) / least;
   char why[160] = "";
   /* The period the last point had first; a period-1 orbit that doubles, or a doubled one that is
    * gone, is tried with the other. */
-  size_t n_per = *periods == 2 ? 2 : 1;
+  size_t n_per = memo->periods == 2 ? 2 : 1;
   for (int tries = 0; st == GR_OK && tries < 2; ++tries) {
     gr_orbit_point_free(&orbit);
     gr_error_init(&err);
-    st = shoot(g, sr->speed, sr->x0, sr->v0, n_per, transient_periods, &orbit, taken, why, sizeof why, &err);
+    st = shoot(g, sr->speed, sr->x0, sr->v0, n_per, memo, transient_periods, &orbit, taken, why, sizeof why,
+               &err);
+    if (st == GR_OK)
+      st = remember(memo, &orbit, &err);
     const bool other = st == GR_OK ? (!*taken && (n_per == 2 || doubling(&orbit))) : (n_per == 2);
     if (st == GR_E_NOMEM || *taken || !other)
       break;
@@ -171,7 +260,9 @@ gr_status gr__sweep_orbit_point(const gr_system_t *sys, const gr_model_t *model,
     n_per = 3 - n_per;
   }
   const size_t cycle = st == GR_OK && *taken ? record_cycle((double)n_per * least, section_revs) : 0;
-  if (st == GR_OK && *taken && !cycle) {
+  const size_t spr = (size_t)sr->samples_per_rev;
+  const size_t per = st == GR_OK && *taken ? sample_cycle((double)n_per * least, spr) : 0;
+  if (st == GR_OK && *taken && (!cycle || !per)) {
     *taken = false;
     snprintf(why, sizeof why, "no whole number of revolutions holds the orbit's period");
   }
@@ -190,20 +281,19 @@ gr_status gr__sweep_orbit_point(const gr_system_t *sys, const gr_model_t *model,
       r1.x0 = x;
       r1.v0 = v;
       r1.transient_revs = 0;
-      r1.revs = (double)cycle * section_revs;
+      r1.revs = (double)per / (double)spr;
       /* The orbit is the full model's; its cycle is integrated on the same model and step. */
       r1.full_model = true;
       r1.solver.kind = GR_SOLVER_RK4;
       r1.solver.step = opt.h;
       st = gr_simulate(sys, model, &r1, &one, &err);
       if (st == GR_OK)
-        st = repeat_cycle(&one, (size_t)sr->samples_per_rev, (size_t)llround(r1.revs), sr->revs, out, &err);
+        st = repeat_cycle(&one, spr, per, sr->revs, out, &err);
       gr_simulation_free(&one);
     }
   }
   *taken = *taken && st == GR_OK;
   if (*taken) {
-    *periods = n_per;
     *strobe_period = cycle;
     snprintf(note, note_len,
              "orbit of %zu %s by shooting: max |mu| %.4f, %zu Newton steps; record = its cycle "

@@ -406,17 +406,27 @@ static void test_threads_give_identical_results(void **state) {
   req.jobs = 1;
   assert_int_equal(gr_sweep_run(&sys, &model, NULL, &req, NULL, NULL, &one, &err), GR_OK);
   req.jobs = 2;
+  /* The second run also spills each finished chunk's samples to its temporary file: what is read back
+   * must be what the first run kept in memory, and nothing of it may stay in memory. */
+  req.spill = true;
   assert_int_equal(gr_sweep_run(&sys, &model, NULL, &req, NULL, NULL, &two, &err), GR_OK);
   assert_int_equal(one.n_points, 5);
   assert_int_equal(two.n_points, 5);
+  assert_null(one.spill);
+  assert_non_null(two.spill);
   for (size_t k = 0; k < 5; ++k) {
     const gr_sweep_point_t *a = &one.points[k], *b = &two.points[k];
+    assert_null(b->strobe);
+    assert_null(b->strobe_rate);
+    assert_null(b->waterfall);
+    const double *strobe, *rate, *waterfall;
+    assert_int_equal(gr_sweep_point_samples(&two, k, &strobe, &rate, &waterfall, &err), GR_OK);
     assert_true(a->speed == b->speed);
     assert_true(a->rms == b->rms && a->mean == b->mean && a->peak_to_peak == b->peak_to_peak);
     assert_int_equal(a->n_strobe, b->n_strobe);
-    assert_memory_equal(a->strobe, b->strobe, a->n_strobe * sizeof *a->strobe);
-    assert_memory_equal(a->strobe_rate, b->strobe_rate, a->n_strobe * sizeof *a->strobe_rate);
-    assert_memory_equal(a->waterfall, b->waterfall, one.waterfall_bins * sizeof *a->waterfall);
+    assert_memory_equal(a->strobe, strobe, a->n_strobe * sizeof *a->strobe);
+    assert_memory_equal(a->strobe_rate, rate, a->n_strobe * sizeof *a->strobe_rate);
+    assert_memory_equal(a->waterfall, waterfall, one.waterfall_bins * sizeof *a->waterfall);
     assert_int_equal(a->label, b->label);
     assert_string_equal(a->evidence, b->evidence);
   }
