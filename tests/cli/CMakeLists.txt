@@ -5,7 +5,10 @@ gr_test(test_cli SOURCES test_cli.c LIBS PkgConfig::GR_JANSSON)
 target_compile_definitions(test_cli PRIVATE GR_CLI_PATH="$<TARGET_FILE:gearrotor-cli>")
 add_dependencies(test_cli gearrotor-cli)
 gr_test(test_report_run SOURCES test_report_run.c LIBS PkgConfig::GR_JANSSON)
-target_compile_definitions(test_report_run PRIVATE GR_CLI_PATH="$<TARGET_FILE:gearrotor-cli>")
+# Each build tree has its own output folder: two trees testing at once (a developer's and CI's) must
+# not remove each other's reports.
+target_compile_definitions(test_report_run PRIVATE GR_CLI_PATH="$<TARGET_FILE:gearrotor-cli>"
+                                                   GR_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/report-run-out")
 add_dependencies(test_report_run gearrotor-cli)
 add_test(NAME report_browser_run
          COMMAND ${PROJECT_SOURCE_DIR}/tests/report/browser_check.sh --run $<TARGET_FILE:gearrotor-cli>
@@ -35,6 +38,7 @@ set_tests_properties(cli_run_catalogue PROPERTIES TIMEOUT 900 ENVIRONMENT "OPENB
 # A sweep with continuation of its periodic orbit through `run`: the period doubling lies inside the
 # sweep step where the brute-force sweep jumps, and the no_period_doubling criterion fails.
 gr_test(test_continuation_run SOURCES test_continuation_run.c LIBS PkgConfig::GR_JANSSON)
-target_compile_definitions(test_continuation_run PRIVATE GR_CLI_PATH="$<TARGET_FILE:gearrotor-cli>")
+target_compile_definitions(test_continuation_run PRIVATE GR_CLI_PATH="$<TARGET_FILE:gearrotor-cli>"
+                                                         GR_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/continuation-run-out")
 add_dependencies(test_continuation_run gearrotor-cli)
 set_tests_properties(test_continuation_run PROPERTIES TIMEOUT 600)

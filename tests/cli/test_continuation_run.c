@@ -19,7 +19,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#define OUT "/tmp/gr-test-continuation-run"
+#define OUT GR_TEST_OUT
 
 static int run(const char *args) {
   char cmd[4096];

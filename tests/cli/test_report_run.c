@@ -16,7 +16,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#define OUT "/tmp/gr-test-report-run"
+#define OUT GR_TEST_OUT
 
 static int run(const char *args, char *out, size_t len) {
   char cmd[4096];
