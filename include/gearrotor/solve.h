@@ -37,6 +37,15 @@ typedef struct {
   /* Set when f depends on x or v only through a few DOF (nonlinear elements); lets implicit
    * solvers skip Jacobian work. 0 = unknown. */
   size_t nonlinear_dofs;
+  /* Optional switching functions g(t, x, v) (n_guards entries): a sign change of g_i over a step
+   * means f switched its law inside it (teeth separating or meeting, a clearance taken up), where f
+   * has a kink that drops a fixed-step RK4 to low order for that step (global error O(h^2)). rk4
+   * then locates the earliest switch and splits the step there (event location): the kink falls
+   * in a sliver of ~1e-12 of the step, and the step grid and the output times stay as without
+   * guards. A guard that changes sign twice within one step goes unseen. NULL or 0 = none; the
+   * other methods ignore the guards. */
+  size_t n_guards;
+  void (*guard)(void *ctx, double t, const double *x, const double *v, double *g);
 } gr_ode2_t;
 
 /* Called at every output time with the state there; return nonzero to stop (GR_E_INTERNAL is
@@ -53,6 +62,9 @@ typedef struct {
   double h_min, h_max, h_last;
   double stability_limit; /* explicit methods: largest stable fixed step estimated, s (0 if n/a) */
   double omega_max;       /* highest natural frequency used for the estimate, rad/s */
+  /* rk4 with guards: switches located and split at (each costs a few trial steps; steps and
+   * h_min..h_last count the grid steps, not their pieces). */
+  long event_splits;
   bool stopped;
 } gr_solve_stats_t;
 

@@ -227,6 +227,9 @@ typedef struct {
   double rtol, atol;        /* adaptive solvers: relative and absolute tolerance (m, m/s) */
   long max_steps;           /* per output interval; 0 = default */
   bool allow_unstable_step; /* rk4: warn instead of refusing a step beyond the stability limit */
+  /* rk4: take plain steps across the switches of the contact laws instead of locating them
+   * (gr_ode2_t guards); for comparison with the located default. false = located. */
+  bool no_events;
   int reduction; /* time response on a reduced model (model.h): GR_REDUCTION_NONE, _AUTO or modes > 0 */
 } gr_solver_options_t;
 #define GR_REDUCTION_NONE 0

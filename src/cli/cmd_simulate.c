@@ -208,6 +208,7 @@ static json_t *stats_json(const gr_solve_stats_t *s) {
   json_object_set_new(o, "jacobian_evals", json_integer(s->jac_evals));
   json_object_set_new(o, "newton_iterations", json_integer(s->newton_iters));
   json_object_set_new(o, "linear_setups", json_integer(s->lin_setups));
+  json_object_set_new(o, "event_splits", json_integer(s->event_splits));
   json_object_set_new(o, "h_min_s", json_real(s->h_min));
   json_object_set_new(o, "h_max_s", json_real(s->h_max));
   if (s->stability_limit > 0)
@@ -241,6 +242,7 @@ int gr_cli_simulate(int argc, char **argv) {
     req.solver = gr_solver_options_default(a.solver);
     req.solver.rtol = study.rtol > 0 ? study.rtol : req.solver.rtol;
     req.solver.atol = study.atol > 0 ? study.atol : req.solver.atol;
+    req.solver.no_events = study.no_events;
   }
   if (a.have_step)
     req.solver.step = a.step;
@@ -324,8 +326,9 @@ int gr_cli_simulate(int argc, char **argv) {
     fputc('\n', stdout);
     json_decref(root);
   } else {
-    printf("Time response of '%s' at %.1f rpm (%s, %ld steps, %.2f s wall)\n", sys.name,
-           req.speed * GR_RPM_PER_RAD_S, gr_solver_name(req.solver.kind), sim.stats.steps, sim.wall_seconds);
+    printf("Time response of '%s' at %.1f rpm (%s, %ld steps, %ld split at contact switches, %.2f s wall)\n",
+           sys.name, req.speed * GR_RPM_PER_RAD_S, gr_solver_name(req.solver.kind), sim.stats.steps,
+           sim.stats.event_splits, sim.wall_seconds);
     printf("%-24s %6s %14s %14s %14s\n", "probe", "unit", "mean", "rms", "peak-to-peak");
     for (size_t p = 0; p < sim.n_probes; ++p)
       printf("%-24s %6s %14.6g %14.6g %14.6g\n", sim.probes[p].name, sim.probes[p].unit,

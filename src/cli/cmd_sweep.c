@@ -735,8 +735,12 @@ static int run_sweeps(const sweep_args_t *a, const range_t *range, const char *f
     req.revs = a->revs;
   if (a->have_transient)
     req.transient_revs = a->transient;
-  if (a->have_solver)
+  if (a->have_solver) {
+    /* Another method gets its own defaults; whether switches are located stays the study's choice. */
+    const bool no_events = req.solver.no_events;
     req.solver = gr_solver_options_default(a->solver);
+    req.solver.no_events = no_events;
+  }
   if (a->have_dt)
     req.solver.step = a->dt;
   req.chunk_size = (size_t)a->chunk;

@@ -359,6 +359,7 @@ static const gr__keydef solver_keys[] = {
     {.key = "max_steps", .kind = GR__K_INT, .flags = GR__LO_GE, .lo = 1, .rule = "must be >= 1"},
     KIND("allow_unstable_step", GR__K_BOOL, 0),
     KIND("reduction", GR__K_TEXT, 0), /* auto, none, or a number of modes */
+    KIND("events", GR__K_BOOL, 0),    /* rk4: locate the contact switches (default true) */
 };
 
 static const gr__keydef simulate_keys[] = {
@@ -1355,6 +1356,11 @@ static void parse_solver(loader_t *L, const gr__ynode *node, const char *path) {
   gr__get_num(&m, "atol", &o->atol);
   gr__get_int(&m, "max_steps", &o->max_steps);
   gr__get_bool(&m, "allow_unstable_step", &o->allow_unstable_step);
+  /* The file says what it wants (events on); the struct stores the exception, so that a
+   * zero-initialised gr_solver_options_t locates events too. */
+  bool events = !o->no_events;
+  if (gr__get_bool(&m, "events", &events) == GR__GOT_OK)
+    o->no_events = !events;
   parse_reduction(L, &m, o);
 }
 
@@ -1886,6 +1892,7 @@ static void init_defaults(gr_system_t *sys) {
   sys->solver.atol = 1e-12;
   sys->solver.max_steps = 0; /* the solver's own default */
   sys->solver.allow_unstable_step = false;
+  sys->solver.no_events = false; /* solver.events: true */
   sys->solver.reduction =
       GR_REDUCTION_AUTO; /* measured: 4x on the 25 mm seed model, neutral on coarse ones */
   sys->simulate.transient_revs = 200.0;

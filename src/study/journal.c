@@ -440,7 +440,8 @@ void gr__request_numbers(const gr_sweep_request_t *req, double reals[GR__REQUEST
                                         (uint64_t)req->solver.kind,
                                         (uint64_t)req->solver.max_steps,
                                         (uint64_t)req->solver.allow_unstable_step,
-                                        (uint64_t)req->method};
+                                        (uint64_t)req->method,
+                                        (uint64_t)req->solver.no_events};
   memcpy(reals, f, sizeof f);
   memcpy(ints, u, sizeof u);
 }
@@ -468,4 +469,5 @@ void gr__request_set_numbers(gr_sweep_request_t *req, const double reals[GR__REQ
   req->solver.max_steps = (long)ints[6];
   req->solver.allow_unstable_step = ints[7] != 0;
   req->method = (gr_sweep_method)ints[8];
+  req->solver.no_events = ints[9] != 0;
 }

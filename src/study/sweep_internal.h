@@ -77,7 +77,7 @@ bool gr__journal_load(const char *dir, const gr__layout_t *lay, size_t j, gr__ch
 /* Every number of a request that can change a result, in one fixed order: the journal key hashes
  * them and an MPI job carries them, so a field added here reaches both. */
 #define GR__REQUEST_REALS 12
-#define GR__REQUEST_INTS  9
+#define GR__REQUEST_INTS  10
 void gr__request_numbers(const gr_sweep_request_t *req, double reals[GR__REQUEST_REALS],
                          uint64_t ints[GR__REQUEST_INTS]);
 void gr__request_set_numbers(gr_sweep_request_t *req, const double reals[GR__REQUEST_REALS],
