@@ -19,9 +19,13 @@
 #include <string.h>
 #include <time.h>
 
-/* The orbit is taken when the transient would bring the start within this fraction of the motion's
- * size of it: far below the 1 % of the spread by which a bifurcation diagram's samples are compared. */
+/* The orbit is taken when the transient would bring the recorded probe within this fraction of the
+ * orbit's peak-to-peak of it: ten times inside the 1 % of the spread by which a bifurcation diagram's
+ * samples are compared (bench/accuracy.sh), so the simulation would record the orbit's samples. */
 #define RESIDUAL 1e-3
+/* ... and the whole state within this fraction of the motion's size, so that the prediction, which
+ * is linear, is used only near the orbit. */
+#define STATE_RESIDUAL 2e-2
 /* Newton iterations from a continued state (the previous point's orbit) and from a short start. */
 #define CONTINUED_ITERATIONS 8
 #define START_ITERATIONS     14
@@ -119,7 +123,7 @@ static gr_status transient_left(size_t n, const double *mono, size_t maps, doubl
  * whether the orbit is the point's steady state; why names the reason when it is not. */
 static gr_status shoot(gr_gear_orbit_t *g, double speed, const double *x, const double *v, size_t periods,
                        const gr__orbit_memo_t *memo, double transient_periods, gr_orbit_point_t *orbit,
-                       bool *taken, char *why, size_t why_len, gr_error_t *err) {
+                       bool *taken, double *probe_left, char *why, size_t why_len, gr_error_t *err) {
   const size_t n = gr_gear_orbit_problem(g)->n;
   double *y = gr_calloc(n, sizeof *y, err);
   if (!y)
@@ -156,9 +160,20 @@ static gr_status shoot(gr_gear_orbit_t *g, double speed, const double *x, const 
     left = 0;
     for (size_t i = 0; i < n; ++i)
       left = fmax(left, fabs(y[i]) / pb->scale[i]);
+    /* The same residual as the recorded probe sees it: every output of the point (samples, RMS,
+     * spectrum) is a function of the probe. */
+    double at_orbit = 0, at_left = 0;
+    for (size_t i = 0; i < n; ++i)
+      y[i] += orbit->y[i];
+    if ((st = pb->probe(pb->ctx, speed, orbit->y, &at_orbit, err)) != GR_OK ||
+        (st = pb->probe(pb->ctx, speed, y, &at_left, err)) != GR_OK) {
+      free(y);
+      return st;
+    }
+    *probe_left = fabs(at_left - at_orbit);
   }
   free(y);
-  *taken = orbit->max_abs_mu < 1 && left <= RESIDUAL;
+  *taken = orbit->max_abs_mu < 1 && left <= STATE_RESIDUAL;
   if (!*taken && orbit->max_abs_mu >= 1)
     snprintf(why, why_len, "orbit max |mu| %.6f: unstable", orbit->max_abs_mu);
   else if (!*taken)
@@ -245,11 +260,12 @@ gr_status gr__sweep_orbit_point(const gr_system_t *sys, const gr_model_t *model,
   /* The period the last point had first; a period-1 orbit that doubles, or a doubled one that is
    * gone, is tried with the other. */
   size_t n_per = memo->periods == 2 ? 2 : 1;
+  double probe_left = INFINITY;
   for (int tries = 0; st == GR_OK && tries < 2; ++tries) {
     gr_orbit_point_free(&orbit);
     gr_error_init(&err);
-    st = shoot(g, sr->speed, sr->x0, sr->v0, n_per, memo, transient_periods, &orbit, taken, why, sizeof why,
-               &err);
+    st = shoot(g, sr->speed, sr->x0, sr->v0, n_per, memo, transient_periods, &orbit, taken, &probe_left, why,
+               sizeof why, &err);
     if (st == GR_OK)
       st = remember(memo, &orbit, &err);
     const bool other = st == GR_OK ? (!*taken && (n_per == 2 || doubling(&orbit))) : (n_per == 2);
@@ -287,7 +303,17 @@ gr_status gr__sweep_orbit_point(const gr_system_t *sys, const gr_model_t *model,
       r1.solver.kind = GR_SOLVER_RK4;
       r1.solver.step = opt.h;
       st = gr_simulate(sys, model, &r1, &one, &err);
-      if (st == GR_OK)
+      double lo = INFINITY, hi = -INFINITY;
+      for (size_t k = 0; st == GR_OK && k < one.n_samples; ++k) {
+        lo = fmin(lo, one.values[k * one.n_probes]);
+        hi = fmax(hi, one.values[k * one.n_probes]);
+      }
+      if (st == GR_OK && !(probe_left <= RESIDUAL * (hi - lo))) {
+        *taken = false;
+        snprintf(why, sizeof why, "the transient would leave %.2g of the probe's peak-to-peak %.3g",
+                 probe_left / (hi - lo), hi - lo);
+      }
+      if (st == GR_OK && *taken)
         st = repeat_cycle(&one, spr, per, sr->revs, out, &err);
       gr_simulation_free(&one);
     }
