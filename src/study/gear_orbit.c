@@ -284,6 +284,16 @@ static void set_scales(gr_gear_orbit_t *g, const double *y) {
   }
 }
 
+/* y = [x; v / s], and the problem's scales from it (after ensure). */
+static void to_orbit_state(gr_gear_orbit_t *g, const double *x, const double *v, double *y) {
+  const size_t n = g->n_dof;
+  for (size_t i = 0; i < n; ++i) {
+    y[i] = x[i];
+    y[n + i] = v[i] / g->c.s;
+  }
+  set_scales(g, y);
+}
+
 gr_status gr_gear_orbit_start(gr_gear_orbit_t *g, double p, double transient_revs, double *y_out,
                               gr_error_t *err) {
   gr_status st = ensure(g, p, err);
@@ -303,13 +313,8 @@ gr_status gr_gear_orbit_start(gr_gear_orbit_t *g, double p, double transient_rev
   if ((st = gr_simulate(g->cur_sys, g->cur_model, &req, &sim, err)) != GR_OK)
     return gr_error_add(err, st, "gear orbit: the start's time response failed at %.1f rpm",
                         g->speed * 60 / (2 * GR_PI));
-  const size_t n = g->n_dof;
-  for (size_t i = 0; i < n; ++i) {
-    y_out[i] = sim.x_final[i];
-    y_out[n + i] = sim.v_final[i] / g->c.s;
-  }
+  to_orbit_state(g, sim.x_final, sim.v_final, y_out);
   gr_simulation_free(&sim);
-  set_scales(g, y_out);
   return GR_OK;
 }
 
@@ -318,12 +323,7 @@ gr_status gr_gear_orbit_state_of(gr_gear_orbit_t *g, double p, const double *x, 
   gr_status st = ensure(g, p, err);
   if (st != GR_OK)
     return st;
-  const size_t n = g->n_dof;
-  for (size_t i = 0; i < n; ++i) {
-    y[i] = x[i];
-    y[n + i] = v[i] / g->c.s;
-  }
-  set_scales(g, y);
+  to_orbit_state(g, x, v, y);
   return GR_OK;
 }
 

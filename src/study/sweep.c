@@ -8,6 +8,7 @@
 
 #include <math.h>
 #include <pthread.h>
+#include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -320,6 +321,16 @@ static void classify_point(gr_sweep_point_t *pt, const scratch_t *s, double f_se
   }
 }
 
+/* Appends to the point's evidence line (truncated at its size). */
+static void add_evidence(gr_sweep_point_t *pt, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void add_evidence(gr_sweep_point_t *pt, const char *fmt, ...) {
+  const size_t used = strlen(pt->evidence);
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(pt->evidence + used, sizeof pt->evidence - used, fmt, ap);
+  va_end(ap);
+}
+
 typedef struct {
   const gr_system_t *sys;
   const gr_model_t *model;
@@ -450,28 +461,20 @@ static gr_status run_point(point_ctx_t *c, const gr_sweep_request_t *req, size_t
     /* Indicators that disagree get the longer record that settledness would get. */
     if (done && pt->label == GR_STATE_UNDETERMINED && attempt < 2)
       continue;
-    if (done && pt->label == GR_STATE_UNDETERMINED && attempt > 0) {
-      const size_t used = strlen(pt->evidence);
-      snprintf(pt->evidence + used, sizeof pt->evidence - used, "; still undetermined after %d longer runs",
-               attempt);
-    }
+    if (done && pt->label == GR_STATE_UNDETERMINED && attempt > 0)
+      add_evidence(pt, "; still undetermined after %d longer runs", attempt);
     if (!done) {
       pt->label = GR_STATE_UNDETERMINED;
       pt->period = 0;
       snprintf(pt->evidence, sizeof pt->evidence,
                "not settled after two longer runs: the Poincare points still drift");
     } else if (pt->section == GR_SECTION_MAXIMA && pt->label == GR_STATE_PERIODIC) {
-      const size_t used = strlen(pt->evidence);
-      snprintf(pt->evidence + used, sizeof pt->evidence - used, "; N counts maxima of the probe");
+      add_evidence(pt, "; N counts maxima of the probe");
     }
-    if (done && lyap_note[0]) {
-      const size_t used = strlen(pt->evidence);
-      snprintf(pt->evidence + used, sizeof pt->evidence - used, "; %s", lyap_note);
-    }
-    if (orbit_note[0]) {
-      const size_t used = strlen(pt->evidence);
-      snprintf(pt->evidence + used, sizeof pt->evidence - used, "; %s", orbit_note);
-    }
+    if (done && lyap_note[0])
+      add_evidence(pt, "; %s", lyap_note);
+    if (orbit_note[0])
+      add_evidence(pt, "; %s", orbit_note);
     break;
   }
   return GR_OK;
@@ -497,9 +500,9 @@ typedef struct {
   const char *journal; /* NULL: chunks are not kept */
   gr_sweep_progress_fn progress;
   void *user;
-  pthread_mutex_t lock; /* next_todo, done, stop, the progress callback */
-  size_t *todo;         /* the chunks this process computes, in sweep order */
-  size_t n_todo, next_todo, done;
+  pthread_mutex_t lock; /* next_pending, done, stop, the progress callback */
+  size_t *pending;      /* the chunks this process computes, in sweep order */
+  size_t n_pending, next_pending, done;
   bool stop;
 } sweep_job_t;
 
@@ -608,8 +611,8 @@ static void *sweep_worker(void *arg) {
   sweep_job_t *job = arg;
   for (;;) {
     pthread_mutex_lock(&job->lock);
-    const bool go = job->next_todo < job->n_todo && !job->stop && !interrupted(job->req);
-    const size_t j = go ? job->todo[job->next_todo++] : SIZE_MAX;
+    const bool go = job->next_pending < job->n_pending && !job->stop && !interrupted(job->req);
+    const size_t j = go ? job->pending[job->next_pending++] : SIZE_MAX;
     pthread_mutex_unlock(&job->lock);
     if (j == SIZE_MAX)
       return NULL;
@@ -665,12 +668,12 @@ static bool portable(const gr_sweep_builder_t *builder, const gr_sweep_request_t
          req->origin->key[0];
 }
 
-/* Runs the todo chunks on the calling thread and up to jobs - 1 more. */
-static void run_todo(sweep_job_t *job) {
+/* Runs the pending chunks on the calling thread and up to jobs - 1 more. */
+static void run_pending(sweep_job_t *job) {
   pthread_mutex_init(&job->lock, NULL);
   size_t workers = job->req->jobs > 1 ? (size_t)job->req->jobs : 1;
-  if (workers > job->n_todo)
-    workers = job->n_todo ? job->n_todo : 1;
+  if (workers > job->n_pending)
+    workers = job->n_pending ? job->n_pending : 1;
   pthread_t threads[256];
   size_t started = 0;
   for (; started + 1 < workers; ++started)
@@ -723,8 +726,8 @@ static gr_status exchange(sweep_job_t *job, int rank, int size, gr_error_t *err)
 /* Chunks are owned round-robin by rank; an owned chunk already in the journal is read back instead of
  * computed. */
 static gr_status plan_chunks(sweep_job_t *job, int rank, int size, gr_error_t *err) {
-  job->todo = gr_calloc(job->lay.n_chunks ? job->lay.n_chunks : 1, sizeof *job->todo, err);
-  if (!job->todo)
+  job->pending = gr_calloc(job->lay.n_chunks ? job->lay.n_chunks : 1, sizeof *job->pending, err);
+  if (!job->pending)
     return GR_E_NOMEM;
   for (size_t j = (size_t)rank; j < job->lay.n_chunks; j += (size_t)size) {
     if (job->journal && job->req->resume &&
@@ -738,7 +741,7 @@ static gr_status plan_chunks(sweep_job_t *job, int rank, int size, gr_error_t *e
         return st;
       continue;
     }
-    job->todo[job->n_todo++] = j;
+    job->pending[job->n_pending++] = j;
   }
   return GR_OK;
 }
@@ -811,7 +814,7 @@ gr_status gr_sweep_run(const gr_system_t *sys, const gr_model_t *model, const gr
   if (st == GR_OK)
     st = plan_chunks(&job, rank, size, err);
   if (st == GR_OK)
-    run_todo(&job);
+    run_pending(&job);
   /* Once the ranks have the job, every one of them joins the exchange whatever happened here. */
   if (size > 1 && (rank > 0 || sent)) {
     const gr_status xs = exchange(&job, rank, size, err);
@@ -825,7 +828,7 @@ gr_status gr_sweep_run(const gr_system_t *sys, const gr_model_t *model, const gr
     snprintf(out->unit, sizeof out->unit, "%s", job.chunks[0].unit);
     snprintf(out->rate_unit, sizeof out->rate_unit, "%s", job.chunks[0].rate_unit);
   }
-  free(job.todo);
+  free(job.pending);
   free(job.chunks);
   if (st != GR_OK)
     gr_sweep_free(out);
