@@ -19,6 +19,8 @@ gr_require(GR_LAPACKE lapacke liblapacke-dev)
 gr_require(GR_BLAS openblas libopenblas-dev)
 gr_require(GR_JANSSON jansson libjansson-dev)
 gr_require(GR_FFTW fftw3 libfftw3-dev)
+# The lowest modes of large models (src/modal/sparse.c): shift-invert Arnoldi on a sparse LU.
+gr_require(GR_ARPACK arpack libarpack2-dev)
 # Figures (plot), 3D frames (render) and videos (video).
 gr_require(GR_CAIRO cairo libcairo2-dev)
 gr_require(GR_PANGOCAIRO pangocairo libpango1.0-dev)
@@ -35,6 +37,17 @@ gr_require(GR_MPI ompi-c libopenmpi-dev)
 if(GR_BUILD_TESTS)
   gr_require(GR_CMOCKA cmocka libcmocka-dev)
 endif()
+# SuiteSparse 5 ships neither pkg-config files nor a CMake config in Debian 12.
+find_path(GR_UMFPACK_INCLUDE umfpack.h PATH_SUFFIXES suitesparse)
+find_library(GR_UMFPACK_LIB umfpack)
+if(NOT GR_UMFPACK_INCLUDE OR NOT GR_UMFPACK_LIB)
+  message(FATAL_ERROR "gearrotor needs UMFPACK (SuiteSparse): install the Debian package 'libsuitesparse-dev' "
+                      "(apt-get install libsuitesparse-dev) or run scripts/install-deps.sh")
+endif()
+add_library(GR_UMFPACK INTERFACE IMPORTED GLOBAL)
+target_include_directories(GR_UMFPACK INTERFACE ${GR_UMFPACK_INCLUDE})
+target_link_libraries(GR_UMFPACK INTERFACE ${GR_UMFPACK_LIB})
+message(STATUS "Found UMFPACK ${GR_UMFPACK_LIB}")
 find_library(GR_LIBM m REQUIRED)
 find_package(Threads REQUIRED)
 

@@ -13,6 +13,7 @@ packages=(
   nettle-dev           # SHA-256 of the study file in a report's provenance
   libsundials-dev      # time integration (ARKODE, CVODE)
   libfftw3-dev         # spectra
+  libarpack2-dev libsuitesparse-dev   # lowest modes of large models (Arnoldi on a sparse LU)
   libcairo2-dev libpango1.0-dev libpng-dev   # 2D figures and frame overlays
   libosmesa6-dev libassimp-dev               # off-screen 3D rendering, meshes
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev   # MP4 video

@@ -16,7 +16,8 @@ gr_module(core DEPS ${GR_LIBM})
 gr_module(ode DEPS gr_core PkgConfig::GR_BLAS)
 gr_module(config DEPS gr_core gr_model PkgConfig::GR_YAML)
 gr_module(model DEPS gr_core PkgConfig::GR_LAPACKE PkgConfig::GR_BLAS)
-gr_module(modal DEPS gr_model PkgConfig::GR_LAPACKE PkgConfig::GR_BLAS Threads::Threads)
+gr_module(modal DEPS gr_model PkgConfig::GR_LAPACKE PkgConfig::GR_BLAS PkgConfig::GR_ARPACK GR_UMFPACK
+          Threads::Threads)
 gr_module(study DEPS gr_orbit gr_modal gr_solve gr_analysis gr_model gr_config Threads::Threads
           PkgConfig::GR_NETTLE PkgConfig::GR_MPI)
 gr_module(analysis DEPS gr_ode gr_core PkgConfig::GR_FFTW PkgConfig::GR_LAPACKE PkgConfig::GR_BLAS Threads::Threads)

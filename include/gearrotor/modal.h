@@ -53,13 +53,26 @@ typedef struct {
   size_t n_modes;
   gr_mode_t *modes;
   size_t n_dof;
+  /* Every mode up to this frequency (Hz) is in the set: INFINITY when every mode was computed (the
+   * dense path); on the sparse path, where the Arnoldi set was found complete (see gr_modal_solve). */
+  double complete_hz;
   double complex *shapes; /* n_dof x n_modes column-major; each column scaled so its largest entry is 1 */
 } gr_modes_t;
 
-/* Computes all modes at a driver speed (rad/s). A model whose rigid-body test finds more rigid-body
+/* Computes the modes at a driver speed (rad/s). A model whose rigid-body test finds more rigid-body
  * modes than its shafts can have (6 each) is GR_E_NUMERIC: its matrices span more decades than the
- * eigenvalue solvers resolve. */
+ * eigenvalue solvers resolve.
+ *
+ * Models below GR_MODAL_SPARSE_MIN_DOF (400 DOF) get every mode (dense LAPACK on the state matrix).
+ * Larger ones get the lowest modes by shift-invert Arnoldi on a sparse LU: the rigid modes, at least
+ * the n_low lowest flexible ones (30 when n_low is 0), every mode up to f_max_hz when that is > 0, and
+ * every one up to 1.5 times the n_low-th; no mode below the highest returned is missing. Where the
+ * roots crowd (Rayleigh beta K sends those of every high mode towards -1/beta, 1/(2 pi beta) Hz) the
+ * set stops short of such a request: complete_hz then says how far it reaches.
+ * gr_modal_solve is gr_modal_solve_lowest(model, speed, 0, 0, ...). */
 gr_status gr_modal_solve(const gr_model_t *model, double speed, gr_modes_t *out, gr_error_t *err);
+gr_status gr_modal_solve_lowest(const gr_model_t *model, double speed, size_t n_low, double f_max_hz,
+                                gr_modes_t *out, gr_error_t *err);
 
 /* Peak resident bytes gr_modal_solve adds to a model of n_dof DOF (its first-order form, eigenvectors
  * and the modes it returns), and gr_campbell / gr_campbell_cover over n_speeds speeds (one state matrix
@@ -155,12 +168,14 @@ gr_status gr_campbell_number(gr_campbell_t *c, const gr_modes_t *modes, gr_error
 
 /* How far the tracked modes reach. */
 typedef struct {
-  size_t requested; /* the floor asked for */
-  size_t tracked;   /* tracks followed */
-  size_t flexible;  /* flexible modes the model has */
-  double f_need_hz; /* the frequency every mode below had to be tracked to */
-  double f_top_hz;  /* the lowest, over the speeds, of the highest tracked frequency */
-  bool covered;     /* every mode below f_need is tracked (or the model has no more) */
+  size_t requested;   /* the floor asked for */
+  size_t tracked;     /* tracks followed */
+  size_t flexible;    /* flexible modes the model has */
+  double f_need_hz;   /* the frequency every mode below had to be tracked to */
+  double f_top_hz;    /* the lowest, over the speeds, of the highest tracked frequency */
+  bool covered;       /* every mode below f_need is tracked (or the model has no more) */
+  double complete_hz; /* the modes are known up to here only (INFINITY but on a large model whose roots
+                         crowd below f_need: see gr_modal_solve); tracks stop growing there */
 } gr_campbell_cover_t;
 
 /* gr_campbell with at least min_tracks tracks, more when needed so that every mode below f_need_hz at

@@ -145,7 +145,7 @@ int gr_cli_campbell(int argc, char **argv) {
   if (st == GR_OK)
     st = gr_campbell_cover(&model, speeds, n, (size_t)a.count, f_need, exc, n_exc, &c, &cover, &err);
   if (st == GR_OK)
-    st = gr_modal_solve(&model, at, &numbering, &err);
+    st = gr_modal_solve_lowest(&model, at, c.n_tracks, 0.0, &numbering, &err);
   if (st == GR_OK)
     st = gr_campbell_number(&c, &numbering, &err);
   if (st == GR_OK && !(sep = gr_calloc(c.n_critical ? c.n_critical : 1, sizeof *sep, &err)))

@@ -124,7 +124,7 @@ int gr_cli_modes(int argc, char **argv) {
   gr_modes_t modes = {0};
   gr_error_t err;
   gr_error_init(&err);
-  gr_status st = gr_modal_solve(&model, speed, &modes, &err);
+  gr_status st = gr_modal_solve_lowest(&model, speed, (size_t)a.count, 0.0, &modes, &err);
   if (st != GR_OK) {
     gr_cli_report(&err);
     rc = gr_status_exit_code(st);

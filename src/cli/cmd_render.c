@@ -139,7 +139,8 @@ static int mode_shapes(const render_args_t *a, const gr_study_t *study, const gr
   gr_modes_t modes = {0};
   gr_error_t err;
   gr_error_init(&err);
-  gr_status st = gr_modal_solve(model, study->operating.speed, &modes, &err);
+  gr_status st = gr_modal_solve_lowest(model, study->operating.speed, a->mode > 0 ? (size_t)a->mode : 1, 0.0,
+                                       &modes, &err);
   if (st != GR_OK) {
     gr_cli_report(&err);
     return gr_status_exit_code(st);

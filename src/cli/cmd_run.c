@@ -315,7 +315,7 @@ static int run_command(int argc, char **argv, gr_dist_t *dist) {
   gr_modes_t modes = {0};
   gr_error_t err;
   gr_error_init(&err);
-  gr_status st = gr_modal_solve(&model, study.operating.speed, &modes, &err);
+  gr_status st = gr_modal_solve_lowest(&model, study.operating.speed, 12, 0.0, &modes, &err);
   if (st != GR_OK) {
     gr_cli_report(&err);
     rc = gr_status_exit_code(st);

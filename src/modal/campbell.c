@@ -173,7 +173,7 @@ static void *worker_run(void *arg) {
   for (size_t s = w->first; s < w->last; s += w->stride) {
     size_t k = s - w->chunk_start;
     gr_error_init(&w->errors[k]);
-    w->status[k] = gr__modal_ctx_solve(&w->ctx, w->speeds[s], w->n_low, &w->results[k], &w->errors[k]);
+    w->status[k] = gr__modal_ctx_solve(&w->ctx, w->speeds[s], w->n_low, 0.0, &w->results[k], &w->errors[k]);
   }
   return NULL;
 }
@@ -503,6 +503,8 @@ static void assign(const gr_modes_t *modes, size_t n_rb, const double complex *r
 /* The shared M^-1 [K C G] (3 n^2 doubles) and, per worker, the state matrix with its Hessenberg and
  * Schur forms (3 x 4 n^2) and a full solve's eigenvectors when the partial one falls back (4 n^2). */
 double gr_campbell_bytes(size_t n_dof, size_t n_speeds) {
+  if (n_dof >= GR_MODAL_SPARSE_MIN_DOF)
+    return (double)worker_count(n_speeds) * gr_modal_solve_bytes(n_dof);
   const double n2 = (double)n_dof * (double)n_dof * sizeof(double);
   return (3.0 + 16.0 * (double)worker_count(n_speeds)) * n2;
 }
@@ -695,11 +697,12 @@ gr_status gr_campbell_number(gr_campbell_t *c, const gr_modes_t *modes, gr_error
   return GR_OK;
 }
 
-/* Flexible modes at or below f (Hz) at one speed; *total: all flexible modes there. */
+/* Flexible modes at or below f (Hz) at one speed; *total: all flexible modes there (on a large model,
+ * whose lowest modes only are computed, the DOF count bounds them). */
 static gr_status count_below(const gr_model_t *model, double speed, double f, size_t *below, size_t *total,
-                             gr_error_t *err) {
+                             double *complete_hz, gr_error_t *err) {
   gr_modes_t modes;
-  gr_status st = gr_modal_solve(model, speed, &modes, err);
+  gr_status st = gr_modal_solve_lowest(model, speed, 1, f, &modes, err);
   if (st != GR_OK)
     return st;
   *below = *total = 0;
@@ -708,6 +711,9 @@ static gr_status count_below(const gr_model_t *model, double speed, double f, si
       ++*total;
       *below += modes.modes[k].f_hz <= f;
     }
+  if (isfinite(modes.complete_hz))
+    *total = model->n_dof;
+  *complete_hz = fmin(*complete_hz, modes.complete_hz);
   gr_modes_free(&modes);
   return GR_OK;
 }
@@ -738,11 +744,15 @@ gr_status gr_campbell_cover(const gr_model_t *model, const double *speeds, size_
   if (!speeds || n_speeds == 0)
     return gr_error_add(err, GR_E_INPUT, "campbell: no speeds given (need at least one)");
   size_t below_first = 0, below_last = 0, flexible = 0;
-  gr_status st = count_below(model, speeds[0], f_need_hz, &below_first, &flexible, err);
+  cover->complete_hz = INFINITY;
+  gr_status st = count_below(model, speeds[0], f_need_hz, &below_first, &flexible, &cover->complete_hz, err);
   if (st == GR_OK)
-    st = count_below(model, speeds[n_speeds - 1], f_need_hz, &below_last, &flexible, err);
+    st =
+        count_below(model, speeds[n_speeds - 1], f_need_hz, &below_last, &flexible, &cover->complete_hz, err);
   if (st != GR_OK)
     return st;
+  /* Tracks beyond where the modes are known complete would only be guesses. */
+  const double f_reach = fmin(f_need_hz, cover->complete_hz);
   cover->flexible = flexible;
   /* Two spare tracks: a backward mode just above f_need at rest may come below it at speed. */
   size_t n = below_first > below_last ? below_first : below_last;
@@ -767,7 +777,7 @@ gr_status gr_campbell_cover(const gr_model_t *model, const double *speeds, size_
     cover->tracked = out->n_tracks;
     cover->f_top_hz = top_min;
     cover->covered = (top_min >= f_need_hz && ends) || out->n_tracks >= flexible;
-    if (cover->covered || round + 1 == GR_COVER_ROUNDS)
+    if (cover->covered || (top_min >= f_reach && ends) || round + 1 == GR_COVER_ROUNDS)
       return GR_OK;
     gr_campbell_free(out);
     n = n + n / 2 + 1;

@@ -53,7 +53,11 @@
 #define GR_BACKWARD_ERROR_MAX 1e-9
 /* Partial solves (Campbell): candidates beyond the n_low lowest non-rigid modes. */
 #define GR_EXTRA_MODES 4
-#define GR_WN_RATIO    1.5
+/* Damping ratio from which a root counts as overdamped (see sparse_eigen). */
+#define GR_SPARSE_OVERDAMPED_ZETA 0.9
+/* The most eigenvalues a request grows to for a frequency reach (see sparse_eigen). */
+#define GR_SPARSE_NEV_MAX 240
+#define GR_WN_RATIO       1.5
 
 const char *gr_whirl_name(gr_whirl whirl) {
   static const char *const names[] = {[GR_WHIRL_FORWARD] = "forward",
@@ -81,7 +85,12 @@ void gr__modal_ctx_free(gr__modal_ctx_t *ctx) {
     return;
   if (!ctx->shared) {
     GR_FREE_ALL(ctx->minv, ctx->rigid, ctx->stations, ctx->dir);
+    if (ctx->sp) {
+      gr__sparse_free(ctx->sp);
+      free(ctx->sp);
+    }
   }
+  gr__sparse_work_free(&ctx->spw);
   GR_FREE_ALL(ctx->A, ctx->H, ctx->T, ctx->vr, ctx->wr, ctx->wi, ctx->wr_copy, ctx->scale, ctx->tau,
               ctx->work, ctx->select, ctx->ifail, ctx->order, ctx->mphi);
   memset(ctx, 0, sizeof *ctx);
@@ -274,7 +283,52 @@ static gr_status alloc_workspace(gr__modal_ctx_t *ctx, gr_error_t *err) {
   return ctx->work ? GR_OK : GR_E_NOMEM;
 }
 
+/* The speed-independent part of the sparse path: the matrices' pattern, the rigid-body subspace, the
+ * stations; no n x n work. */
+static gr_status sparse_init(gr__modal_ctx_t *ctx, gr_error_t *err) {
+  const gr_model_t *model = ctx->model;
+  size_t n = ctx->n;
+  gr_status st = GR_OK;
+  ctx->dir = gr_calloc(n, sizeof(gr_dir), err);
+  ctx->sp = gr_calloc(1, sizeof *ctx->sp, err);
+  ctx->mphi = gr_calloc(n, sizeof(double complex), err);
+  if (!ctx->dir || !ctx->sp || !ctx->mphi) {
+    st = GR_E_NOMEM;
+    goto fail;
+  }
+  for (size_t i = 0; i < n; i++)
+    ctx->dir[i] = dof_dir(model, i);
+  if ((st = gr__sparse_init(ctx->sp, model, err)) != GR_OK ||
+      (st = gr__sparse_work_init(&ctx->spw, ctx->sp, err)) != GR_OK)
+    goto fail;
+  const size_t max_rigid = GR_DOF_PER_NODE * model->n_shafts;
+  double w_first = 0.0;
+  if ((st = gr__sparse_rigid(ctx->sp, &ctx->spw, max_rigid, GR_RIGID_REL_TOL, &ctx->n_rb, &ctx->rigid,
+                             &w_first, err)) != GR_OK)
+    goto fail;
+  ctx->shift = w_first > 0.0 ? -0.5 * w_first : -1.0;
+  if (ctx->n_rb > max_rigid) {
+    st =
+        gr_error_add(err, GR_E_NUMERIC,
+                     "modal: %zu of %zu DOF come out as rigid-body modes, more than %zu shaft(s) can have: a "
+                     "stiffness or mass of the study is implausible",
+                     ctx->n_rb, n, model->n_shafts);
+    goto fail;
+  }
+  if ((st = build_stations(ctx, err)) != GR_OK)
+    goto fail;
+  return GR_OK;
+fail:
+  gr__modal_ctx_free(ctx);
+  return st;
+}
+
 gr_status gr__modal_ctx_init(gr__modal_ctx_t *ctx, const gr_model_t *model, gr_error_t *err) {
+  return gr__modal_ctx_init_as(ctx, model, GR__MODAL_AUTO, err);
+}
+
+gr_status gr__modal_ctx_init_as(gr__modal_ctx_t *ctx, const gr_model_t *model, gr__modal_path path,
+                                gr_error_t *err) {
   memset(ctx, 0, sizeof *ctx);
   if (!model || model->n_dof == 0 || !model->M || !model->K)
     return gr_error_add(err, GR_E_INPUT, "modal: the model has no DOF or no mass or stiffness matrix");
@@ -284,6 +338,10 @@ gr_status gr__modal_ctx_init(gr__modal_ctx_t *ctx, const gr_model_t *model, gr_e
   ctx->model = model;
   ctx->n = n;
   ctx->ns = 2 * n;
+  /* A hand-made model (no shafts) may be all rigid, which only the dense path's full solve resolves. */
+  if (path == GR__MODAL_SPARSE ||
+      (path == GR__MODAL_AUTO && n >= GR_MODAL_SPARSE_MIN_DOF && model->n_shafts > 0))
+    return sparse_init(ctx, err);
   lapack_int ln = (lapack_int)n;
 
   ctx->minv = gr_calloc(3 * n * n, sizeof(double), err);
@@ -358,7 +416,16 @@ gr_status gr__modal_ctx_share(gr__modal_ctx_t *dst, const gr__modal_ctx_t *src, 
   dst->stations = src->stations;
   dst->n_stations = src->n_stations;
   dst->dir = src->dir;
-  gr_status st = alloc_workspace(dst, err);
+  dst->sp = src->sp;
+  dst->shift = src->shift;
+  gr_status st = GR_OK;
+  if (src->sp) {
+    st = gr__sparse_work_init(&dst->spw, src->sp, err);
+    if (st == GR_OK && !(dst->mphi = gr_calloc(dst->n, sizeof(double complex), err)))
+      st = GR_E_NOMEM;
+  } else {
+    st = alloc_workspace(dst, err);
+  }
   if (st != GR_OK)
     gr__modal_ctx_free(dst);
   return st;
@@ -425,6 +492,10 @@ static size_t gather(const gr__modal_ctx_t *ctx, cand_t *cand, size_t *n_cand) {
 }
 
 static void mass_times(const gr__modal_ctx_t *ctx, const double complex *phi, double complex *out) {
+  if (ctx->sp) {
+    gr__sparse_mass_times(ctx->sp, phi, out);
+    return;
+  }
   size_t n = ctx->n;
   const double *M = ctx->model->M;
   for (size_t i = 0; i < n; i++)
@@ -717,6 +788,130 @@ static gr_status full_eigen(gr__modal_ctx_t *ctx, double speed, char balance, ca
   return GR_OK;
 }
 
+/* Room for cols vectors of the state dimension in ctx->vr (the sparse path's own buffer). */
+static gr_status sparse_vectors(gr__modal_ctx_t *ctx, size_t cols, gr_error_t *err) {
+  if (ctx->vr && ctx->vr_cols >= cols)
+    return GR_OK;
+  free(ctx->vr);
+  ctx->vr_cols = 0;
+  if (!(ctx->vr = gr_calloc(ctx->ns * cols, sizeof(double), err)))
+    return GR_E_NOMEM;
+  ctx->vr_cols = cols;
+  return GR_OK;
+}
+
+/* The candidates of one shift-invert solve, with Im(lambda) >= 0, their vectors copied into ctx->vr.
+ * ARPACK stores a pair nu, conj(nu) (Im nu > 0 first) as one vector's real and imaginary parts;
+ * lambda = s + 1/nu then has Im < 0, so its conjugate, the one kept, takes the conjugate vector. */
+static size_t sparse_candidates(gr__modal_ctx_t *ctx, const gr__sparse_result_t *res, cand_t *cand) {
+  size_t ns = ctx->ns, m = 0, cols = 0;
+  for (size_t j = 0; j < res->n; j++) {
+    const double dr = res->dr[j], di = res->di[j];
+    const double *zj = res->z + j * res->dim;
+    if (di == 0.0) {
+      if (dr == 0.0)
+        continue;
+      cand_t *c = &cand[m++];
+      c->lambda = res->shift + 1.0 / dr;
+      c->complex_ = false;
+      c->n_states = 1;
+      c->col = cols;
+      memcpy(ctx->vr + cols * ns, zj, ns * sizeof(double));
+      cols += 1;
+    } else if (di > 0.0 && j + 1 < res->n && res->di[j + 1] == -di) {
+      const double complex lambda = conj(res->shift + 1.0 / CMPLX(dr, di));
+      cand_t *c = &cand[m++];
+      c->lambda = lambda;
+      c->complex_ = true;
+      c->n_states = 2;
+      c->col = cols;
+      memcpy(ctx->vr + cols * ns, zj, ns * sizeof(double));
+      for (size_t i = 0; i < ns; i++)
+        ctx->vr[(cols + 1) * ns + i] = -zj[res->dim + i];
+      cols += 2;
+      j++;
+    }
+    /* else half of a pair cut at the end of the set: not a mode */
+  }
+  for (size_t k = 0; k < m; k++) {
+    cand[k].wn = cabs(cand[k].lambda);
+    cand[k].j = k;
+  }
+  qsort(cand, m, sizeof *cand, cmp_cand);
+  return m;
+}
+
+static double sparse_worst_error(gr__modal_ctx_t *ctx, double speed, const cand_t *cand, size_t count) {
+  double worst = 0.0;
+  for (size_t k = 0; k < count; k++) {
+    const double *re = ctx->vr + cand[k].col * ctx->ns, *im = cand[k].complex_ ? re + ctx->ns : NULL;
+    worst = fmax(worst, gr__sparse_backward_error(ctx->sp, &ctx->spw, speed, cand[k].lambda, re, im));
+  }
+  return worst;
+}
+
+/* The sparse path's candidates: the rigid modes dropped, then at least `want` + GR_EXTRA_MODES modes,
+ * every one up to GR_WN_RATIO times the want-th (as partial_eigen keeps) and up to wn_need, all from
+ * within the radius where the set is known complete. The request grows until that holds. */
+static gr_status sparse_eigen(gr__modal_ctx_t *ctx, double speed, size_t want, double wn_need, cand_t *cand,
+                              size_t *first, size_t *count, double *complete_wn, gr_error_t *err) {
+  /* Arnoldi's own dense work grows as ncv^3 per restart: past a few hundred eigenvalues it costs more
+   * than the sparse solves, so a request grows to the count asked for (with room for the pairs and the
+   * ratio above it) and no further; beyond, the set is reported as complete to where it reaches. */
+  size_t cap = 2 * ctx->n_rb + 4 * (want + GR_EXTRA_MODES) + 16;
+  if (cap < GR_SPARSE_NEV_MAX)
+    cap = GR_SPARSE_NEV_MAX;
+  if (cap > ctx->ns - 3)
+    cap = ctx->ns - 3;
+  size_t nev = 2 * ctx->n_rb + 2 * (want + GR_EXTRA_MODES) + 8;
+  double last_complete = 0.0;
+  for (int round = 0;; round++) {
+    if (nev > cap)
+      nev = cap;
+    gr__sparse_result_t res;
+    gr_status st = sparse_vectors(ctx, nev + 1, err);
+    if (st == GR_OK)
+      st = gr__sparse_state_eigs(ctx->sp, &ctx->spw, speed, ctx->shift, nev, &res, err);
+    if (st != GR_OK)
+      return st;
+    size_t m = sparse_candidates(ctx, &res, cand);
+    double complete = res.radius - fabs(res.shift);
+    size_t removed = 0, k0 = 0;
+    while (removed < 2 * ctx->n_rb && k0 < m)
+      removed += cand[k0++].n_states;
+    /* Where overdamped roots begin, the crowd that Rayleigh beta K (or a strong damper) makes begins:
+     * its eigenvalues are ill-conditioned and Arnoldi's set there need not be the nearest ones, so
+     * the set is vouched for only below the first of them. */
+    for (size_t k = k0; k < m; k++)
+      if (cand[k].wn > 0.0 && -creal(cand[k].lambda) >= GR_SPARSE_OVERDAMPED_ZETA * cand[k].wn) {
+        complete = fmin(complete, cand[k].wn);
+        break;
+      }
+    size_t m_ok = k0;
+    while (m_ok < m && cand[m_ok].wn < complete)
+      m_ok++;
+    size_t k1 = k0 + want < m_ok ? k0 + want : m_ok;
+    double wn_limit = fmax(k1 > k0 ? GR_WN_RATIO * cand[k1 - 1].wn : 0.0, wn_need);
+    bool enough = k1 - k0 >= want && m_ok - k0 >= want + GR_EXTRA_MODES && wn_limit < complete;
+    /* A larger request that reaches no further has met the crowd of roots: more would not help. */
+    bool stalled = round > 0 && complete <= 1.01 * last_complete;
+    last_complete = fmax(last_complete, complete);
+    if (enough || stalled || nev >= cap || round >= 4) {
+      *complete_wn = complete;
+      while (k1 < m_ok && (k1 - k0 < want + GR_EXTRA_MODES || cand[k1].wn <= wn_limit))
+        k1++;
+      *first = k0;
+      *count = k1 - k0;
+      return GR_OK;
+    }
+    /* Grow the request by what the shortfall suggests, at least by half. */
+    size_t grow = nev / 2;
+    if (wn_limit >= complete && complete > 0.0)
+      grow = (size_t)fmax((double)grow, (double)nev * (wn_limit / complete - 1.0) * 1.2);
+    nev += grow;
+  }
+}
+
 /* Largest normwise backward error of the computed pairs as roots of the quadratic problem
  *   (lambda^2 + lambda (M^-1 C + W M^-1 G) + M^-1 K) phi = 0,
  *   eta = ||residual|| / ((|lambda|^2 + |lambda| ||M^-1 C + W M^-1 G|| + ||M^-1 K||) ||phi||)
@@ -758,8 +953,8 @@ static double backward_error(gr__modal_ctx_t *ctx, double speed, const cand_t *c
   return worst;
 }
 
-gr_status gr__modal_ctx_solve(gr__modal_ctx_t *ctx, double speed, size_t n_low, gr_modes_t *out,
-                              gr_error_t *err) {
+gr_status gr__modal_ctx_solve(gr__modal_ctx_t *ctx, double speed, size_t n_low, double f_max_hz,
+                              gr_modes_t *out, gr_error_t *err) {
   memset(out, 0, sizeof *out);
   if (!isfinite(speed))
     return gr_error_add(err, GR_E_INPUT, "modal: speed %g rad/s is not finite", speed);
@@ -775,6 +970,19 @@ gr_status gr__modal_ctx_solve(gr__modal_ctx_t *ctx, double speed, size_t n_low, 
    * arithmetic, not against the model). */
   static const char balance[2] = {'B', 'P'};
   bool verified = false;
+  double complete_wn = INFINITY;
+  if (ctx->sp) {
+    const size_t want = n_low ? n_low : (f_max_hz > 0.0 ? 1 : GR_MODAL_SPARSE_DEFAULT_COUNT);
+    st = sparse_eigen(ctx, speed, want, GR_TWO_PI * fmax(f_max_hz, 0.0), cand, &first, &count, &complete_wn,
+                      err);
+    double worst = st == GR_OK ? sparse_worst_error(ctx, speed, cand + first, count) : 0.0;
+    if (st == GR_OK && !(worst <= GR_BACKWARD_ERROR_MAX))
+      st = gr_error_add(err, GR_E_NUMERIC,
+                        "modal: the sparse eigensolver's modes at %.6g rpm are not accurate (backward error "
+                        "%.2g, more than %.0e)",
+                        rpm(speed), worst, GR_BACKWARD_ERROR_MAX);
+    verified = true;
+  }
   for (size_t a = 0; n_low > 0 && a < 2 && !verified && st == GR_OK; a++)
     if (partial_eigen(ctx, speed, n_low, balance[a], cand, &first, &count, err, &st) == 0 && st == GR_OK)
       verified = backward_error(ctx, speed, cand + first, count) <= GR_BACKWARD_ERROR_MAX;
@@ -790,6 +998,7 @@ gr_status gr__modal_ctx_solve(gr__modal_ctx_t *ctx, double speed, size_t n_low, 
   size_t n_modes = ctx->n_rb + count;
   out->speed = speed;
   out->n_dof = n;
+  out->complete_hz = complete_wn / GR_TWO_PI;
   out->n_modes = n_modes;
   out->modes = gr_calloc(n_modes, sizeof *out->modes, err);
   out->shapes = gr_calloc(n * n_modes, sizeof *out->shapes, err);
@@ -849,14 +1058,25 @@ void gr__modal_describe(gr__modal_ctx_t *ctx, double complex *phi, double comple
 }
 
 gr_status gr_modal_solve(const gr_model_t *model, double speed, gr_modes_t *out, gr_error_t *err) {
+  return gr_modal_solve_lowest(model, speed, 0, 0.0, out, err);
+}
+
+gr_status gr_modal_solve_lowest(const gr_model_t *model, double speed, size_t n_low, double f_max_hz,
+                                gr_modes_t *out, gr_error_t *err) {
+  return gr__modal_solve_as(model, speed, n_low, f_max_hz, GR__MODAL_AUTO, out, err);
+}
+
+gr_status gr__modal_solve_as(const gr_model_t *model, double speed, size_t n_low, double f_max_hz,
+                             gr__modal_path path, gr_modes_t *out, gr_error_t *err) {
   if (!out)
     return gr_error_add(err, GR_E_INPUT, "modal: no output given");
   memset(out, 0, sizeof *out);
   gr__modal_ctx_t ctx;
-  gr_status st = gr__modal_ctx_init(&ctx, model, err);
+  gr_status st = gr__modal_ctx_init_as(&ctx, model, path, err);
   if (st != GR_OK)
     return st;
-  st = gr__modal_ctx_solve(&ctx, speed, 0, out, err);
+  /* The dense path computes every mode anyway (n_low 0): small models keep them all. */
+  st = gr__modal_ctx_solve(&ctx, speed, ctx.sp ? n_low : 0, f_max_hz, out, err);
   gr__modal_ctx_free(&ctx);
   return st;
 }
@@ -866,6 +1086,8 @@ gr_status gr_modal_solve(const gr_model_t *model, double speed, gr_modes_t *out,
  * partial path stay untouched (calloc'd pages are not resident until written). Measured 13.5 over
  * 1000 to 2000 DOF (bench/bench_memory_estimate.sh). */
 double gr_modal_solve_bytes(size_t n_dof) {
+  if (n_dof >= GR_MODAL_SPARSE_MIN_DOF) /* Arnoldi vectors (2n x ncv, twice) and the pattern and LU */
+    return (double)n_dof * sizeof(double) * (4.0 * (2.0 * GR_SPARSE_NEV_MAX + 1.0) + 200.0);
   const double n2 = (double)n_dof * (double)n_dof * sizeof(double);
   return 13.5 * n2;
 }

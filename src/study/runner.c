@@ -115,15 +115,6 @@ static gr_status case_modal(runner_t *r, gr_study_case_t *c, gr_error_t *err) {
   m->n_min = op->speed_min > 0 ? op->speed_min : op->speed;
   m->n_max = op->speed_max > 0 ? op->speed_max : op->speed;
   m->order_margin = study_order_margin(&c->study);
-  gr_status st = gr_modal_solve(&c->model, m->speed, &m->modes, err);
-  if (st != GR_OK)
-    return st;
-  m->have_modes = true;
-  if (!(m->mesh_energy = gr_calloc(m->modes.n_modes ? m->modes.n_modes : 1, sizeof *m->mesh_energy, err)))
-    return GR_E_NOMEM;
-  for (size_t k = 0; k < m->modes.n_modes; ++k)
-    m->mesh_energy[k] = gr_mode_mesh_energy(&c->model, &m->modes, k);
-
   gr_excitation_t exc[GR_MAX_EXCITATIONS];
   const size_t n_exc = gr_excitations(&c->model, exc, GR_MAX_EXCITATIONS);
   /* What the lines reach in frequency: every mode below is one a margin can bring into play. */
@@ -136,6 +127,20 @@ static gr_status case_modal(runner_t *r, gr_study_case_t *c, gr_error_t *err) {
     }
   }
   m->count_requested = a->modes_count > 0 ? (size_t)a->modes_count : 10;
+  /* A large model gets its lowest modes only: those the lines reach and the count asked for. */
+  gr_status st = gr_modal_solve_lowest(&c->model, m->speed, m->count_requested, f_need, &m->modes, err);
+  if (st != GR_OK)
+    return st;
+  m->have_modes = true;
+  if (!(m->mesh_energy = gr_calloc(m->modes.n_modes ? m->modes.n_modes : 1, sizeof *m->mesh_energy, err)))
+    return GR_E_NOMEM;
+  for (size_t k = 0; k < m->modes.n_modes; ++k)
+    m->mesh_energy[k] = gr_mode_mesh_energy(&c->model, &m->modes, k);
+  if (m->modes.complete_hz < f_need)
+    say(r,
+        "warning: %s: the modes are complete up to %.0f Hz only, short of the %.0f Hz the excitations "
+        "reach: the roots above crowd (Rayleigh beta or strong damping makes them overdamped)",
+        c->name, m->modes.complete_hz, f_need);
   size_t below = 0, flexible = 0;
   for (size_t k = 0; k < m->modes.n_modes; ++k)
     if (!m->modes.modes[k].rigid) {

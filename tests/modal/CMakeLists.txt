@@ -4,3 +4,7 @@ gr_test(test_modal_campbell SOURCES test_campbell.c fixture.c LIBS gr_modal)
 # Timing of one solve and a 100-speed Campbell on a random 132-DOF model (not a test: run by hand).
 add_executable(modal_perf perf_modal.c fixture.c)
 target_link_libraries(modal_perf PRIVATE gr_modal ${GR_LIBM})
+
+# The sparse path against the dense one on the seed system at 500 DOF.
+gr_test(test_modal_sparse SOURCES test_modal_sparse.c LIBS gr_study gr_config gr_modal gr_model)
+target_include_directories(test_modal_sparse PRIVATE ${PROJECT_SOURCE_DIR}/src/modal)
