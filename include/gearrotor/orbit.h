@@ -46,6 +46,13 @@ typedef struct {
   void *ctx;
   const double *scale; /* n typical magnitudes of the state (NULL: 1): Newton's and arclength's metric */
   double p_scale;      /* typical magnitude of a parameter change (0: 1) */
+  /* Optional (0 / NULL: none). When the flow's Jacobian along a trajectory repeats, nearly, every
+   * 1/sub_periods of the forcing period (a parametric excitation, such as a mesh stiffness, whose
+   * period divides that of an additive forcing, such as an unbalance), sub_flow is the flow over one
+   * such sub-period from t = 0 with its monodromy. gr_orbit_shoot then estimates the period's
+   * monodromy as the sub-period's raised to the power sub_periods (shoot.c says when it is used). */
+  size_t sub_periods;
+  gr_orbit_flow_fn sub_flow;
 } gr_orbit_problem_t;
 
 typedef struct {
@@ -74,6 +81,11 @@ typedef struct {
   double *probes;    /* n_probes values (NULL when none) */
   size_t n_probes;
   double *mono; /* n x n monodromy at the orbit, column-major: from gr_orbit_shoot only (else NULL) */
+  /* mono and the multipliers are the sub-period estimate (gr_orbit_problem_t.sub_flow), not the
+   * period's variational equations; contraction is then the largest ratio of successive residuals
+   * of the chord iterations that found y (how well the estimate predicts the map). */
+  bool mono_estimated;
+  double contraction;
 } gr_orbit_point_t;
 
 void gr_orbit_point_free(gr_orbit_point_t *pt);
@@ -81,7 +93,9 @@ void gr_orbit_point_free(gr_orbit_point_t *pt);
 /* Multipliers of a monodromy matrix (n x n, column-major; not changed), by decreasing modulus. */
 gr_status gr_orbit_floquet(size_t n, const double *mono, double *mu_re, double *mu_im, gr_error_t *err);
 
-/* The orbit of `periods` forcing periods at parameter p, Newton from y_guess. */
+/* The orbit of `periods` forcing periods at parameter p, Newton from y_guess. With a sub-period flow
+ * (gr_orbit_problem_t.sub_flow), chord iterations on its estimated monodromy first (out->mono_estimated);
+ * exact Newton (KINSOL) from their last iterate when they do not contract fast enough. */
 gr_status gr_orbit_shoot(const gr_orbit_problem_t *pb, size_t periods, double p, const double *y_guess,
                          const gr_orbit_newton_t *newton, gr_orbit_point_t *out, gr_error_t *err);
 

@@ -157,6 +157,11 @@ double gr_forcing_period_revs(const gr_system_t *sys, const gr_model_t *model);
  * when no unbalance acts, else gr_forcing_period_revs (sweeps keep that one: one sample a revolution). */
 double gr_forcing_least_period_revs(const gr_system_t *sys, const gr_model_t *model);
 
+/* The period, in driver revolutions, of what changes the linearised forces with time: the mesh
+ * stiffness and transmission error, 1 / gcd(mesh orders) (unbalance and torques are additive forces).
+ * 0 when there is none or it is not periodic (no mesh, a mesh order that is not whole, ball passage). */
+double gr_forcing_coefficient_period_revs(const gr_system_t *sys, const gr_model_t *model);
+
 /* False when some forcing has no common period with the shafts: a ball bearing's varying compliance
  * turns at n_balls x the cage speed, an irrational multiple of the shaft speed in general. */
 bool gr_forcing_is_periodic(const gr_system_t *sys, const gr_model_t *model);

@@ -424,6 +424,158 @@ gr_status gr__orbit_tangent(gr__orbit_ws_t *w, const double *prev, double *tan, 
   return GR_OK;
 }
 
+/* ---- Chord iterations on a sub-period estimate of the monodromy ----
+ * Why: the exact monodromy over a long forcing period carries n tangent columns through every step
+ * of it. For an unbalanced wheel of 50 teeth driven by 40 (5 driver revolutions, 200 mesh periods,
+ * 20000 RK4 steps at 3000 rpm on the 60-DOF coarse model) one monodromy was 14 s, and exact Newton
+ * needs two of them (one iterate, one at the orbit for its multipliers): 28 s of a 29 s sweep point,
+ * while one flow of the state alone is about 1/60 of a monodromy. When the Jacobian along the orbit
+ * repeats with a sub-period (the mesh stiffness; the unbalance is an additive force), the
+ * sub-period's monodromy Phi, 1/200 of the cost, estimates the period's as M~ = Phi^q. The chord
+ * iterations y <- y - (M~ - I)^-1 R(y) cost one state flow each, and their residuals shrink at the
+ * rate ||(M~ - I)^-1 (M - M~)||, which they measure: a fast contraction says that M~ is right along
+ * the deviations the orbit has. The residual is always the true map's, so the orbit found is the
+ * same as exact Newton's to the tolerance; only the multipliers are the estimate's. */
+
+/* Chord iterations before giving up on the estimate, and the largest ratio of successive residuals
+ * accepted: slower means M~ misses part of the true Jacobian (a contact that opens in some sub-periods
+ * and not in others), and then exact Newton takes over from the last iterate. */
+#define SUB_MAX_ITER        10
+#define SUB_MAX_CONTRACTION 0.2
+/* An estimated multiplier this near the unit circle does not decide stability: the exact monodromy
+ * is computed at the orbit instead. */
+#define SUB_MU_MARGIN 0.02
+
+/* M~ = Phi^(sub_periods periods) into w->mono, Phi the sub-period monodromy at y (by squaring). */
+static gr_status sub_monodromy(gr__orbit_ws_t *w, double p, const double *y, gr_error_t *err) {
+  const size_t n = w->n;
+  const int ni = (int)n;
+  gr_status st = w->pb->sub_flow(w->pb->ctx, p, y, w->yp, w->m1, err);
+  if (st != GR_OK)
+    return st;
+  size_t e = w->pb->sub_periods * w->periods;
+  memset(w->mono, 0, n * n * sizeof *w->mono);
+  for (size_t i = 0; i < n; ++i)
+    w->mono[i + i * n] = 1.0;
+  while (e) {
+    if (e & 1) {
+      cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, ni, ni, ni, 1.0, w->m1, ni, w->mono, ni, 0.0,
+                  w->m2, ni);
+      memcpy(w->mono, w->m2, n * n * sizeof *w->m2);
+    }
+    e >>= 1;
+    if (e) {
+      cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, ni, ni, ni, 1.0, w->m1, ni, w->m1, ni, 0.0,
+                  w->m2, ni);
+      memcpy(w->m1, w->m2, n * n * sizeof *w->m2);
+    }
+  }
+  for (size_t i = 0; i < n * n; ++i)
+    if (!isfinite(w->mono[i]))
+      return gr_error_add(err, GR_E_NUMERIC, "orbit: the sub-period monodromy's power is not finite");
+  return GR_OK;
+}
+
+/* The orbit point at y (the map's residual res there) with w->mono as its monodromy. */
+static gr_status sub_point(gr__orbit_ws_t *w, double p, const double *y, double res, gr_orbit_point_t *pt,
+                           gr_error_t *err) {
+  const size_t n = w->n;
+  memset(pt, 0, sizeof *pt);
+  pt->p = p;
+  pt->periods = w->periods;
+  pt->n = n;
+  pt->n_probes = w->pb->n_probes;
+  pt->residual = res;
+  pt->mono_estimated = true;
+  if (!(pt->y = gr_calloc(n, sizeof(double), err)) || !(pt->mu_re = gr_calloc(n, sizeof(double), err)) ||
+      !(pt->mu_im = gr_calloc(n, sizeof(double), err)) ||
+      !(pt->mono = gr_calloc(n * n, sizeof(double), err)) ||
+      (pt->n_probes && !(pt->probes = gr_calloc(pt->n_probes, sizeof(double), err)))) {
+    gr_orbit_point_free(pt);
+    return GR_E_NOMEM;
+  }
+  memcpy(pt->y, y, n * sizeof *y);
+  memcpy(pt->mono, w->mono, n * n * sizeof *pt->mono);
+  gr_status st = gr_orbit_floquet(n, w->mono, pt->mu_re, pt->mu_im, err);
+  if (st == GR_OK && pt->n_probes)
+    st = w->pb->probe(w->pb->ctx, p, y, pt->probes, err);
+  if (st != GR_OK) {
+    gr_orbit_point_free(pt);
+    return st;
+  }
+  pt->max_abs_mu = hypot(pt->mu_re[0], pt->mu_im[0]);
+  pt->stable = pt->max_abs_mu < 1;
+  return GR_OK;
+}
+
+/* Chord iterations from y (n, updated to the last iterate). *found says whether they converged to
+ * an orbit whose estimated multipliers decide its stability; then *out is that orbit. Numerical
+ * failures leave *found false (exact Newton is tried next); only GR_E_NOMEM is returned. */
+static gr_status shoot_sub(gr__orbit_ws_t *w, double p, double *y, gr_orbit_point_t *out, bool *found) {
+  const size_t n = w->n;
+  *found = false;
+  gr_error_t quiet; /* the reasons of a fallback are not errors of the shooting */
+  gr_error_init(&quiet);
+  double *A = gr_calloc(n * n, sizeof *A, &quiet), *r = gr_calloc(n, sizeof *r, &quiet);
+  lapack_int *ipiv = gr_calloc(n, sizeof *ipiv, &quiet);
+  gr_status st = A && r && ipiv ? sub_monodromy(w, p, y, &quiet) : GR_E_NOMEM;
+  bool converged = false;
+  double prev = INFINITY, res = INFINITY, contraction = 0;
+  size_t it = 0;
+  if (st == GR_OK) {
+    for (size_t i = 0; i < n * n; ++i)
+      A[i] = w->mono[i] - (i % (n + 1) == 0 ? 1.0 : 0.0);
+    if (LAPACKE_dgetrf(LAPACK_COL_MAJOR, (lapack_int)n, (lapack_int)n, A, (lapack_int)n, ipiv) != 0)
+      st = GR_E_NUMERIC;
+  }
+  for (; st == GR_OK && it <= SUB_MAX_ITER; ++it) {
+    if ((st = gr__orbit_map(w, p, y, w->yN, false, &quiet)) != GR_OK)
+      break;
+    res = 0;
+    for (size_t i = 0; i < n; ++i) {
+      r[i] = y[i] - w->yN[i]; /* -R(y) */
+      res = fmax(res, fabs(r[i]) / w->scale[i]);
+    }
+    if (!isfinite(res))
+      break;
+    if (it > 0)
+      contraction = fmax(contraction, res / prev);
+    if (res <= w->newton.tol) {
+      converged = true;
+      break;
+    }
+    if (it > 0 && res > SUB_MAX_CONTRACTION * prev)
+      break;
+    if (it == 1) {
+      /* The start may be far from the orbit (a short time response from the static equilibrium): the
+       * estimate is taken again at the first iterate, nearer the orbit's own Jacobian. */
+      if ((st = sub_monodromy(w, p, y, &quiet)) != GR_OK)
+        break;
+      for (size_t i = 0; i < n * n; ++i)
+        A[i] = w->mono[i] - (i % (n + 1) == 0 ? 1.0 : 0.0);
+      if (LAPACKE_dgetrf(LAPACK_COL_MAJOR, (lapack_int)n, (lapack_int)n, A, (lapack_int)n, ipiv) != 0)
+        break;
+    }
+    prev = res;
+    if (LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', (lapack_int)n, 1, A, (lapack_int)n, ipiv, r, (lapack_int)n) !=
+        0)
+      break;
+    for (size_t i = 0; i < n; ++i)
+      y[i] += r[i];
+  }
+  /* The estimate at the orbit itself, not at the start, gives its multipliers. */
+  if (st == GR_OK && converged && (st = sub_monodromy(w, p, y, &quiet)) == GR_OK &&
+      (st = sub_point(w, p, y, res, out, &quiet)) == GR_OK) {
+    out->iterations = it;
+    out->contraction = contraction;
+    *found = fabs(out->max_abs_mu - 1.0) > SUB_MU_MARGIN;
+    if (!*found)
+      gr_orbit_point_free(out);
+  }
+  GR_FREE_ALL(A, r, ipiv);
+  return st == GR_E_NOMEM ? GR_E_NOMEM : GR_OK;
+}
+
 gr_status gr_orbit_shoot(const gr_orbit_problem_t *pb, size_t periods, double p, const double *y_guess,
                          const gr_orbit_newton_t *newton, gr_orbit_point_t *out, gr_error_t *err) {
   memset(out, 0, sizeof *out);
@@ -432,12 +584,27 @@ gr_status gr_orbit_shoot(const gr_orbit_problem_t *pb, size_t periods, double p,
   if (st != GR_OK)
     return st;
   double *u = gr_calloc(pb->n + 1, sizeof *u, err);
-  if (!u) {
+  double *y = gr_calloc(pb->n, sizeof *y, err);
+  if (!u || !y) {
+    GR_FREE_ALL(u, y);
     gr__orbit_ws_free(&w);
     return GR_E_NOMEM;
   }
+  memcpy(y, y_guess, pb->n * sizeof *y);
+  if (pb->sub_periods > 1 && pb->sub_flow) {
+    bool found = false;
+    if ((st = shoot_sub(&w, p, y, out, &found)) != GR_OK || found) {
+      if (st != GR_OK)
+        gr_error_add(err, st, "orbit: out of memory shooting the %zu-period orbit", w.periods);
+      GR_FREE_ALL(u, y);
+      gr__orbit_ws_free(&w);
+      return st;
+    }
+  }
+  /* Exact Newton, from the chord iterations' last iterate when they ran. */
   for (size_t i = 0; i < pb->n; ++i)
-    u[i] = y_guess[i] / w.uscale[i];
+    u[i] = y[i] / w.uscale[i];
+  free(y);
   u[pb->n] = p / w.p_scale;
   size_t iters = 0;
   st = gr__orbit_correct(&w, u, p, NULL, NULL, &iters, err);

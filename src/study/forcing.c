@@ -49,6 +49,23 @@ double gr_forcing_least_period_revs(const gr_system_t *sys, const gr_model_t *mo
   return 1.0 / (double)g;
 }
 
+double gr_forcing_coefficient_period_revs(const gr_system_t *sys, const gr_model_t *model) {
+  (void)sys;
+  if (!gr_forcing_is_periodic(sys, model) || model->n_meshes == 0)
+    return 0;
+  /* The mesh stiffness and transmission error run at whole orders of the driver speed: every one of
+   * them repeats after 1 / gcd(orders) revolution. Unbalance and torques are additive. */
+  long g = 0;
+  for (size_t m = 0; m < model->n_meshes; ++m) {
+    const double order = model->meshes[m].order;
+    const long k = lround(order);
+    if (k <= 0 || fabs(order - (double)k) > 1e-9 * order)
+      return 0;
+    g = gcd(g, k);
+  }
+  return 1.0 / (double)g;
+}
+
 bool gr_forcing_is_periodic(const gr_system_t *sys, const gr_model_t *model) {
   (void)sys;
   for (size_t b = 0; b < model->n_bearings; ++b)

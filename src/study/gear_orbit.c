@@ -144,12 +144,13 @@ static gr_status ensure(gr_gear_orbit_t *g, double p, gr_error_t *err) {
   return GR_OK;
 }
 
-static gr_status flow(void *ctx, double p, const double *y0, double *y1, double *mono, gr_error_t *err) {
-  gr_gear_orbit_t *g = ctx;
+/* The flow over `revs` driver revolutions from t = 0. */
+static gr_status flow_revs(gr_gear_orbit_t *g, double revs, double p, const double *y0, double *y1,
+                           double *mono, gr_error_t *err) {
   gr_status st = ensure(g, p, err);
   if (st != GR_OK)
     return st;
-  const double T = g->period_revs * 2 * GR_PI / g->speed;
+  const double T = revs * 2 * GR_PI / g->speed;
   const size_t steps = (size_t)ceil(T / g->o.h - 1e-9);
   const gr_ode_t ode = {.n = 2 * g->n_dof,
                         .rhs = gr__gl_rhs,
@@ -164,6 +165,17 @@ static gr_status flow(void *ctx, double p, const double *y0, double *y1, double 
     gr_error_add(err, st, "gear orbit: the flow failed at %.1f rpm (parameter %.9g)",
                  g->speed * 60 / (2 * GR_PI), p);
   return st;
+}
+
+static gr_status flow(void *ctx, double p, const double *y0, double *y1, double *mono, gr_error_t *err) {
+  gr_gear_orbit_t *g = ctx;
+  return flow_revs(g, g->period_revs, p, y0, y1, mono, err);
+}
+
+/* One period of the mesh stiffness: the Jacobian's own period (gr_orbit_problem_t.sub_flow). */
+static gr_status sub_flow(void *ctx, double p, const double *y0, double *y1, double *mono, gr_error_t *err) {
+  gr_gear_orbit_t *g = ctx;
+  return flow_revs(g, g->period_revs / (double)g->pb.sub_periods, p, y0, y1, mono, err);
 }
 
 static gr_status probe(void *ctx, double p, const double *y, double *values, gr_error_t *err) {
@@ -248,6 +260,18 @@ gr_status gr_gear_orbit_create(const gr_study_t *study, const gr_model_t *model,
                                .ctx = g,
                                .scale = g->scale,
                                .p_scale = 1.0};
+  /* The unbalance repeats only after several driver revolutions (5 for 40 against 50 teeth), but it
+   * is an additive force: the Jacobian along an orbit changes with time through the mesh stiffness,
+   * whose period divides that one. Shooting then estimates the long period's monodromy from one mesh
+   * period's (orbit.h), 200 times cheaper for that pair. */
+  const double sub = gr_forcing_coefficient_period_revs(sys, model);
+  if (sub > 0 && g->period_revs > 1.5 * sub) {
+    const double q = round(g->period_revs / sub);
+    if (fabs(q * sub - g->period_revs) <= 1e-9 * g->period_revs) {
+      g->pb.sub_periods = (size_t)q;
+      g->pb.sub_flow = sub_flow;
+    }
+  }
   *out = g;
   return GR_OK;
 }
