@@ -203,9 +203,15 @@ static size_t record_cycle(double period_revs, double section_revs) {
   return 0;
 }
 
-/* A multiplier below -1 leads the instability: the orbit of twice the period is born there. */
+/* An unstable orbit of one period may have handed its stability to the orbit of twice the period:
+ * a real multiplier below -1 is the sign of it, but it need not lead (after a period doubling the
+ * one-period orbit can lose stability again, to a complex pair, and lead with that: at 5500 rpm
+ * with 10 um of transmission error, continued from 5000 rpm, max |mu| 1.30 while the attracting
+ * orbit of two mesh periods has 0.998; simulating the point instead was 13 s of a 15 s sweep). The
+ * other period is tried for every unstable orbit; where none attracts, that is one more shooting of
+ * a short period before the simulation. */
 static bool doubling(const gr_orbit_point_t *o) {
-  return o->n && o->mu_im[0] == 0 && o->mu_re[0] < -1;
+  return o->n && !o->stable;
 }
 
 void gr__orbit_memo_free(gr__orbit_memo_t *memo) {
@@ -261,8 +267,14 @@ gr_status gr__sweep_orbit_point(const gr_study_t *study, const gr_model_t *model
   for (int tries = 0; st == GR_OK && tries < 2; ++tries) {
     gr_orbit_point_free(&orbit);
     gr_error_init(&err);
-    st = shoot(g, sr->speed, sr->x0, sr->v0, n_per, memo, transient_periods, &orbit, taken, &probe_left, why,
-               sizeof why, &err);
+    /* The other period is shot from a fresh start: from the continued state, Newton for the orbit of
+     * two periods finds the unstable one-period orbit again, run twice (at 5500 rpm with 10 um of
+     * transmission error, max |mu| 1.14, then 1.30 = 1.14^2), where a short time response from the
+     * static equilibrium has already left it for the attracting orbit of two mesh periods. */
+    const bool fresh = tries > 0;
+    st = shoot(g, sr->speed, fresh ? NULL : sr->x0, sr->v0, n_per, memo,
+               fresh ? fmax(sr->transient_revs - START_REVS, 1.0) / least : transient_periods, &orbit, taken,
+               &probe_left, why, sizeof why, &err);
     if (st == GR_OK)
       st = remember(memo, &orbit, &err);
     const bool other = st == GR_OK ? (!*taken && (n_per == 2 || doubling(&orbit))) : (n_per == 2);
