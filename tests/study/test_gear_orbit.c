@@ -37,10 +37,13 @@ static void test_least_period(void **state) {
   /* Mesh only: one mesh period, 1/40 of a driver revolution (the sweep's strobe stays 1 rev). */
   assert_true(fabs(gr_forcing_least_period_revs(&study.system, &model) - 1.0 / 40) < 1e-15);
   assert_true(gr_forcing_period_revs(&study.system, &model) == 1.0);
+  assert_true(fabs(gr_forcing_coefficient_period_revs(&study.system, &model) - 1.0 / 40) < 1e-15);
   gr_model_free(&model);
   gr_study_free(&study);
   load(&study, &model, 20e-6);
   assert_true(gr_forcing_least_period_revs(&study.system, &model) == 5.0);
+  /* The unbalance is additive: the linearised forces still repeat every mesh period. */
+  assert_true(fabs(gr_forcing_coefficient_period_revs(&study.system, &model) - 1.0 / 40) < 1e-15);
   gr_model_free(&model);
   gr_study_free(&study);
 }
@@ -75,6 +78,42 @@ static void test_period1_orbit_at_3000rpm(void **state) {
   assert_true(pt.residual < 1e-9);
   assert_true(pt.stable && pt.max_abs_mu < 1);
   free(y);
+  gr_orbit_point_free(&pt);
+  gr_gear_orbit_free(g);
+  gr_model_free(&model);
+  gr_study_free(&study);
+}
+
+/* 20 um of unbalance on the wheel: a forcing period of 5 revolutions, 200 mesh periods. The adapter
+ * offers the mesh period as the sub-period, shooting keeps the estimated monodromy, and the orbit is
+ * the true map's: one more flow of the period from it returns to it. */
+static void test_unbalance_orbit_from_subperiod_estimate(void **state) {
+  (void)state;
+  gr_study_t study;
+  gr_model_t model;
+  load(&study, &model, 20e-6);
+  gr_error_t err;
+  gr_error_init(&err);
+  gr_gear_orbit_t *g = NULL;
+  const gr_gear_orbit_opts_t o = gr_gear_orbit_opts_default();
+  assert_int_equal(gr_gear_orbit_create(&study, &model, &o, &g, &err), GR_OK);
+  const gr_orbit_problem_t *pb = gr_gear_orbit_problem(g);
+  assert_int_equal(pb->sub_periods, 200);
+  assert_non_null(pb->sub_flow);
+  double *y = calloc(pb->n, sizeof *y), *y1 = calloc(pb->n, sizeof *y1);
+  assert_int_equal(gr_gear_orbit_start(g, 3000 * RPM, 2, y, &err), GR_OK);
+  gr_orbit_point_t pt;
+  assert_int_equal(gr_orbit_shoot(pb, 1, 3000 * RPM, y, NULL, &pt, &err), GR_OK);
+  assert_true(pt.mono_estimated);
+  assert_true(pt.contraction < 0.2);
+  assert_true(pt.stable && pt.max_abs_mu > 0.3 && pt.max_abs_mu < 0.98);
+  assert_int_equal(pb->flow(pb->ctx, 3000 * RPM, pt.y, y1, NULL, &err), GR_OK);
+  double r = 0;
+  for (size_t i = 0; i < pb->n; ++i)
+    r = fmax(r, fabs(y1[i] - pt.y[i]) / pb->scale[i]);
+  assert_true(r < 1e-9);
+  free(y);
+  free(y1);
   gr_orbit_point_free(&pt);
   gr_gear_orbit_free(g);
   gr_model_free(&model);
@@ -149,6 +188,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_least_period),
       cmocka_unit_test(test_period1_orbit_at_3000rpm),
+      cmocka_unit_test(test_unbalance_orbit_from_subperiod_estimate),
       cmocka_unit_test(test_te_variant_period_doubling),
       cmocka_unit_test(test_ball_bearings_refused),
   };
