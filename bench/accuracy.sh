@@ -5,8 +5,19 @@
 # almost no spread of their own). Prints the table; exit 1 when a speed fails.
 # Usage: bench/accuracy.sh [REF_DIR FAST_DIR]   (default: bench/results/w3-data/{reference,fast},
 #        written by bench/bench_w3.sh)
+#        bench/accuracy.sh w8   every pair bench/results/w8-data/CASE-{reference,fast} of
+#        bench/bench_w8.sh (the unbalanced point, the TE-variant sweep), with the same rule.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+if [ "${1:-}" = w8 ]; then
+  status=0
+  for r in bench/results/w8-data/*-reference; do
+    c=$(basename "$r" -reference)
+    echo "== W8 $c"
+    "$0" "$r" "bench/results/w8-data/$c-fast" || status=1
+  done
+  exit $status
+fi
 ref=${1:-bench/results/w3-data/reference}
 fast=${2:-bench/results/w3-data/fast}
 python3 - "$ref" "$fast" <<'PY'
