@@ -43,7 +43,9 @@ for s in sorted(ref, key=float):
     if b is None:
         print("%-8s missing in the fast run" % s); bad += 1; continue
     same = a["label"] == b["label"] and a["period"] == b["period"]
-    spread = float(a[p2p])
+    # points.csv gives the peak-to-peak in the probe's display unit ("peak_to_peak [um]"), strobe.csv
+    # the samples in SI: compare like with like.
+    spread = float(a[p2p]) * {"[um]": 1e-6, "[mm]": 1e-3, "[m]": 1.0}.get(p2p.split()[-1], 1.0)
     rel = ""
     if a["label"] == "periodic" and same:
         xa, xb = sr.get(s, []), sf.get(s, [])
