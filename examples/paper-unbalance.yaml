@@ -1,7 +1,9 @@
 # The seed paper's unbalance study (its Table 5), on the coarse mesh of examples/quick-review.yaml
 # (100 mm elements, 60 DOF, RK4 at 5e-6 s; docs/paper-table3.md compares it with the fine model).
 # Every value the paper does not state is marked "assumed" with the reason beside it.
-# Run: gearrotor run examples/paper-unbalance.yaml -o out   (about 15 minutes: with unbalance on the wheel the forcing repeats every 5 revolutions on two cores)
+# Run: gearrotor run examples/paper-unbalance.yaml -o out   (measured 44.9 s with --jobs 2 on a 2-core machine whose
+# other core was busy, tree of commit 7f15c0e; issue 18 had 158.5 s. With unbalance on the wheel the forcing repeats every
+# 5 revolutions: one such point at 3000 rpm is 1.8 s, against 9.8 s with --method simulate, bench/bench_w8.sh)
 study:
   name: paper-unbalance
   title: "Seed paper: balanced against 20 um of unbalance on both gears (its Table 5)"
