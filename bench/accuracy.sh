@@ -5,8 +5,19 @@
 # almost no spread of their own). Prints the table; exit 1 when a speed fails.
 # Usage: bench/accuracy.sh [REF_DIR FAST_DIR]   (default: bench/results/w3-data/{reference,fast},
 #        written by bench/bench_w3.sh)
+#        bench/accuracy.sh w8   every pair bench/results/w8-data/CASE-{reference,fast} of
+#        bench/bench_w8.sh (the unbalanced point, the TE-variant sweep), with the same rule.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+if [ "${1:-}" = w8 ]; then
+  status=0
+  for r in bench/results/w8-data/*-reference; do
+    c=$(basename "$r" -reference)
+    echo "== W8 $c"
+    "$0" "$r" "bench/results/w8-data/$c-fast" || status=1
+  done
+  exit $status
+fi
 ref=${1:-bench/results/w3-data/reference}
 fast=${2:-bench/results/w3-data/fast}
 python3 - "$ref" "$fast" <<'PY'
@@ -32,7 +43,9 @@ for s in sorted(ref, key=float):
     if b is None:
         print("%-8s missing in the fast run" % s); bad += 1; continue
     same = a["label"] == b["label"] and a["period"] == b["period"]
-    spread = float(a[p2p])
+    # points.csv gives the peak-to-peak in the probe's display unit ("peak_to_peak [um]"), strobe.csv
+    # the samples in SI: compare like with like.
+    spread = float(a[p2p]) * {"[um]": 1e-6, "[mm]": 1e-3, "[m]": 1.0}.get(p2p.split()[-1], 1.0)
     rel = ""
     if a["label"] == "periodic" and same:
         xa, xb = sr.get(s, []), sf.get(s, [])
