@@ -35,7 +35,7 @@ for el in 25mm 12mm 6mm 3mm 1.5mm 1.2mm; do
     case $work_name in
       check) cmd=("$bin" check "$study") ;;
       modes) cmd=("$bin" modes "$study" --count 20) ;;
-      revolution) cmd=("$bin" simulate "$study" --speed 3000 --revs 1 --transient-revs 0 --quiet) ;;
+      revolution) cmd=("$bin" simulate "$study" --speed 3000 --revs 1 --transient-revs 0) ;;
     esac
     /usr/bin/time -f '%e %U %S %M' -o "$work/t" "${cmd[@]}" >/dev/null 2>"$work/err" ||
       { echo "failed: ${cmd[*]}" >&2; cat "$work/err" >&2; exit 1; }

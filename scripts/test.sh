@@ -17,7 +17,9 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export LSAN_OPTIONS=suppressions=$PWD/tests/sanitizers/lsan.supp:print_suppressions=0
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGR_WERROR=ON -DGR_SANITIZE=address,undefined
 cmake --build build-asan -j"$(nproc)"
-ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -E '^cli_mpi_identical$'
+# Tests labelled heavy (long dense-LAPACK references and long integrations, whose code paths the CLI
+# tests also run under the sanitizers) run in the first pass only, to keep CI within its 20 minutes.
+ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -E '^cli_mpi_identical$' -LE heavy
 # OpenMPI dlcloses its components before LeakSanitizer looks, so leaks inside them have no library name a
 # suppression could match: the MPI test keeps ASan's memory checks but runs without leak checking.
 ASAN_OPTIONS=$ASAN_OPTIONS:detect_leaks=0 ctest --test-dir build-asan --output-on-failure -R '^cli_mpi_identical$'

@@ -59,6 +59,10 @@ typedef struct {
   double complex *shapes; /* n_dof x n_modes column-major; each column scaled so its largest entry is 1 */
 } gr_modes_t;
 
+/* Models of at least this many DOF take the sparse path (src/modal/sparse.c) for the lowest modes;
+ * below it dense LAPACK on the state matrix is fast (0.3 s at 400 DOF) and gives every mode. */
+#define GR_MODAL_SPARSE_MIN_DOF 400
+
 /* Computes the modes at a driver speed (rad/s). A model whose rigid-body test finds more rigid-body
  * modes than its shafts can have (6 each) is GR_E_NUMERIC: its matrices span more decades than the
  * eigenvalue solvers resolve.

@@ -232,6 +232,11 @@ typedef struct {
   double speed;     /* driver speed of the check, rad/s: the top of the study's speeds */
   double f_limit;   /* Hz; 0 = 3 x the highest forcing frequency (mesh, ball passage, shaft) at speed */
   double tolerance; /* relative frequency error allowed; 0 = 0.005 */
+  /* The full model's undamped frequencies at `speed` (Hz, ascending, rigid ones first), every one up
+   * to f_limit at least, when the caller has them from a cheaper solver than the dense one this module
+   * would use (the sparse path of modal for a large model); NULL: computed here. */
+  const double *f_full;
+  size_t n_f_full;
 } gr_reduce_options_t;
 
 struct gr_reduced {
@@ -269,6 +274,9 @@ void gr_reduced_free(gr_reduced_t *r);
  * calls this after gr_model_build). auto leaves NULL where no reduced model exists; a number that
  * fails the bound is an error. */
 gr_status gr_model_reduce_study(gr_model_t *model, int reduction, double speed, gr_error_t *err);
+/* The same with the full model's frequencies given (see gr_reduce_options_t.f_full; NULL as above). */
+gr_status gr_model_reduce_study_with(gr_model_t *model, int reduction, double speed, const double *f_full,
+                                     size_t n_f_full, gr_error_t *err);
 /* 3 x the highest forcing frequency at driver speed `speed`, Hz: the default f_limit. */
 double gr_reduce_forcing_limit(const gr_model_t *model, double speed);
 

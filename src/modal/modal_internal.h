@@ -16,10 +16,6 @@ typedef struct {
   double sense;  /* +1 when the node's shaft spins about +z, -1 about -z */
 } gr__station_t;
 
-/* Models of at least this many DOF take the sparse path (src/modal/sparse.c) for the lowest modes;
- * below it dense LAPACK on the state matrix is fast (0.3 s at 400 DOF) and gives every mode. */
-#define GR_MODAL_SPARSE_MIN_DOF 400
-
 /* The union pattern of K, C, G, M (compressed columns) with each matrix's values on it. */
 typedef struct {
   size_t n, nnz;

@@ -50,7 +50,7 @@
  * lambda = -1/beta (1/(2 pi beta) = 15.9 kHz for the seed paper's 1e-5 s), thousands of them in a small
  * disc that no Krylov space of modest size resolves. Restarts do not get past that, so the eigenvalues
  * near and beyond it are left out (the result's radius says how far the set is complete). */
-#define GR_SPARSE_MAX_RESTARTS 12
+#define GR_SPARSE_MAX_RESTARTS 4
 /* Eigenvalues requested beyond those needed, so pairs at the edge of the set complete. */
 #define GR_SPARSE_NEV_MARGIN 8
 /* Rigid-body modes a shaft can have (6 DOF per node) plus room to see the first flexible one. */

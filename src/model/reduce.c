@@ -443,13 +443,18 @@ gr_status gr_model_reduce(const gr_model_t *model, const gr_reduce_options_t *op
                       p.ni, p.ni);
     goto done;
   }
+  size_t n_f_full = p.n;
   f_full = malloc(p.n * sizeof *f_full);
   if (!f_full) {
     st = gr_error_add(err, GR_E_NOMEM, "reduce: out of memory");
     goto done;
   }
-  if ((st = frequencies(model->M, model->K, model->G, opt->speed, p.n, f_full, err)) != GR_OK)
+  if (opt->f_full && opt->n_f_full > 0 && opt->n_f_full <= p.n) {
+    memcpy(f_full, opt->f_full, opt->n_f_full * sizeof *f_full);
+    n_f_full = opt->n_f_full;
+  } else if ((st = frequencies(model->M, model->K, model->G, opt->speed, p.n, f_full, err)) != GR_OK) {
     goto done;
+  }
   /* auto starts from the fixed-interface modes below f_limit and adds one at a time until the
    * check passes (with every mode kept the basis is complete): each extra mode raises the highest
    * frequency of the reduced model, which is what limits an explicit step. */
@@ -463,7 +468,7 @@ gr_status gr_model_reduce(const gr_model_t *model, const gr_reduce_options_t *op
     gr_reduced_t *r = NULL;
     if ((st = assemble_reduced(model, &p, &in, k, &r, err)) != GR_OK)
       goto done;
-    if ((st = check_reduced(r, f_full, p.n, opt->speed, f_limit, err)) != GR_OK) {
+    if ((st = check_reduced(r, f_full, n_f_full, opt->speed, f_limit, err)) != GR_OK) {
       gr_reduced_free(r);
       goto done;
     }
@@ -496,12 +501,18 @@ done:
 }
 
 gr_status gr_model_reduce_study(gr_model_t *model, int reduction, double speed, gr_error_t *err) {
+  return gr_model_reduce_study_with(model, reduction, speed, NULL, 0, err);
+}
+
+gr_status gr_model_reduce_study_with(gr_model_t *model, int reduction, double speed, const double *f_full,
+                                     size_t n_f_full, gr_error_t *err) {
   gr_reduced_free(model->reduced);
   model->reduced = NULL;
   const int want = reduction;
   if (want == GR_REDUCTION_NONE)
     return GR_OK;
-  const gr_reduce_options_t opt = {.modes = want == GR_REDUCTION_AUTO ? 0 : want, .speed = speed};
+  const gr_reduce_options_t opt = {
+      .modes = want == GR_REDUCTION_AUTO ? 0 : want, .speed = speed, .f_full = f_full, .n_f_full = n_f_full};
   gr_error_t local;
   gr_error_init(&local);
   gr_status st = gr_model_reduce(model, &opt, &model->reduced, want == GR_REDUCTION_AUTO ? &local : err);

@@ -8,3 +8,4 @@ target_link_libraries(modal_perf PRIVATE gr_modal ${GR_LIBM})
 # The sparse path against the dense one on the seed system at 500 DOF.
 gr_test(test_modal_sparse SOURCES test_modal_sparse.c LIBS gr_study gr_config gr_modal gr_model)
 target_include_directories(test_modal_sparse PRIVATE ${PROJECT_SOURCE_DIR}/src/modal)
+set_tests_properties(test_modal_sparse PROPERTIES LABELS heavy)

@@ -12,6 +12,8 @@
 #include <string.h>
 
 #include "gearrotor/config.h"
+#include "gearrotor/modal.h"
+#include "gearrotor/model.h"
 #include "gearrotor/study.h"
 
 static const char *const BASE = GR_SOURCE_DIR "/tests/cli/hostile/base.yaml";
@@ -36,7 +38,9 @@ static void estimate(const gr_study_t *study, int jobs, gr_study_memory_t *m) {
   assert_int_equal(st, GR_OK);
 }
 
-/* Every stage includes the libraries; the modes are the model plus a complete modal solve. */
+/* Every stage includes the libraries; the modes are the model plus a modal solve, which on a model this
+ * large is the sparse path's: Arnoldi vectors and a sparse LU, linear in n, so the model's own dense
+ * matrices (6 n^2 doubles) dominate. */
 static void test_stages(void **state) {
   (void)state;
   gr_study_t study;
@@ -45,28 +49,31 @@ static void test_stages(void **state) {
   estimate(&study, 1, &m);
   assert_int_equal(m.size.n_dof, 3012);
   const double n2 = 3012.0 * 3012.0 * 8;
-  assert_true(fabs(m.modes - (m.libraries + 19.5 * n2)) < 1e3);
-  assert_true(m.build < m.modes);
-  assert_true(m.campbell > m.modes); /* the base has a Campbell diagram: 3 + 16 n^2 per worker */
+  assert_true(fabs(m.modes - (m.libraries + gr_model_bytes(3012) + gr_modal_solve_bytes(3012))) < 1e3);
+  assert_true(gr_modal_solve_bytes(3012) < 0.5 * gr_model_bytes(3012));
+  assert_true(m.modes - m.libraries > 6 * n2);
+  assert_true(m.peak >= m.build && m.peak >= m.modes);
+  assert_true(m.campbell > m.modes); /* the base has a Campbell diagram: one solve's arrays per worker */
   assert_true(m.sweeps > 0);
   assert_true(m.peak >= m.campbell);
-  /* The Campbell diagram (or a variant) is the peak of this study, and a 3000-DOF model needs GBs. */
-  assert_true(m.peak > 2e9);
   gr_study_free(&study);
 }
 
-/* The model's stages scale as n^2: twice the DOF, four times the memory beyond the libraries. */
+/* Below 400 DOF (dense eigensolver) the model's stages scale as n^2: twice the DOF, four times the
+ * memory beyond the libraries. Above, the modal solve's part grows as n. */
 static void test_scaling(void **state) {
   (void)state;
   gr_study_t a, b;
-  load("shafts.driver.element_length", "6 mm", &a);
-  load("shafts.driver.element_length", "3 mm", &b);
+  load("shafts.driver.element_length", "25 mm", &a);
+  load("shafts.driver.element_length", "12.5 mm", &b);
   gr_study_memory_t ma, mb;
   estimate(&a, 1, &ma);
   estimate(&b, 1, &mb);
+  assert_true(mb.size.n_dof < 400);
   const double ra = (double)mb.size.n_dof / (double)ma.size.n_dof;
   const double rm = (mb.modes - mb.libraries) / (ma.modes - ma.libraries);
   assert_true(fabs(rm - ra * ra) < 1e-9 * ra * ra);
+  assert_true(fabs(gr_modal_solve_bytes(2000) / gr_modal_solve_bytes(1000) - 2.0) < 1e-12);
   gr_study_free(&a);
   gr_study_free(&b);
 }
