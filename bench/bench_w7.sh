@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# W7: cost against model size. The seed system (bench/memory-3000dof.yaml) meshed from 25 mm to
-# 1.2 mm elements, 156 to 3012 DOF; at each size `check`, `modes --count 20` and one simulated driver
-# revolution at 3000 rpm (no transient, the study's solver and reduction), each timed with GNU time.
+# W7: cost against model size. The seed system (examples/seed-baseline.yaml, its solver and the default
+# reduction: auto) meshed from 25 mm to 1.2 mm elements, 156 to 3012 DOF; at each size `check`,
+# `modes --count 20` and one simulated driver revolution at 3000 rpm (no transient), each timed with
+# GNU time.
 # The fitted exponent is the least-squares slope of log(wall) against log(DOF) over the sizes.
 # Not a test: it measures. Usage: bench/bench_w7.sh [GEARROTOR]   (default build-bench/gearrotor)
 set -euo pipefail
@@ -18,7 +19,7 @@ mkdir -p bench/results
 result=bench/results/$(date -u +%Y%m%d-%H%M%S)-${commit}-w7.txt
 export OPENBLAS_NUM_THREADS=1
 {
-  echo "W7: cost against model size (seed system, bench/memory-3000dof.yaml at several element lengths)"
+  echo "W7: cost against model size (examples/seed-baseline.yaml at several element lengths)"
   echo "commit:  $(git rev-parse HEAD)"
   echo "machine: $(grep -m1 'model name' /proc/cpuinfo | sed 's/.*: //'), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
   echo "date:    $(date -u +%Y-%m-%dT%H:%M:%SZ)"
@@ -28,14 +29,14 @@ export OPENBLAS_NUM_THREADS=1
 rows="$work/rows"
 : >"$rows"
 for el in 25mm 12mm 6mm 3mm 1.5mm 1.2mm; do
-  study="$work/seed-$el.yaml"
-  sed "s/element_length: 1.2 mm /element_length: ${el} /" bench/memory-3000dof.yaml >"$study"
-  dof=$("$bin" check "$study" 2>&1 | sed -n 's/.* nodes, \([0-9]*\) DOF.*/\1/p' | head -1)
+  study=examples/seed-baseline.yaml
+  mesh=(--set "shafts.driver.element_length=$el" --set "shafts.driven.element_length=$el")
+  dof=$("$bin" check "$study" "${mesh[@]}" 2>&1 | sed -n 's/.* nodes, \([0-9]*\) DOF.*/\1/p' | head -1)
   for work_name in check modes revolution; do
     case $work_name in
-      check) cmd=("$bin" check "$study") ;;
-      modes) cmd=("$bin" modes "$study" --count 20) ;;
-      revolution) cmd=("$bin" simulate "$study" --speed 3000 --revs 1 --transient-revs 0) ;;
+      check) cmd=("$bin" check "$study" "${mesh[@]}") ;;
+      modes) cmd=("$bin" modes "$study" "${mesh[@]}" --count 20) ;;
+      revolution) cmd=("$bin" simulate "$study" "${mesh[@]}" --speed 3000 --revs 1 --transient-revs 0) ;;
     esac
     /usr/bin/time -f '%e %U %S %M' -o "$work/t" "${cmd[@]}" >/dev/null 2>"$work/err" ||
       { echo "failed: ${cmd[*]}" >&2; cat "$work/err" >&2; exit 1; }
