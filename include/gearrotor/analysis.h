@@ -300,6 +300,46 @@ gr_status gr_section_maxima(const double *t, const double *y, size_t n, size_t s
                             double *y_max, size_t cap, size_t *n_max, gr_error_t *err);
 
 /* ---------------------------------------------------------------------------------------------------
+ * Settling of a transient
+ *
+ * Whether a sequence of Poincare samples (one per forcing period, n_obs coordinates per sample,
+ * row-major) has stopped drifting, so that a transient may end there. The last two blocks of `block`
+ * samples are compared, coordinate by coordinate, by two statistics of each: the sample x itself and
+ * the step |x_i - x_(i-1)| between successive samples. For each, the blocks' means and their standard
+ * deviations must agree within
+ *     tol * scale + z * (standard error of the difference, as for independent samples),
+ * scale = max(range of x over both blocks, floor[j]).
+ * - The first term is the deterministic part: near a periodic orbit the samples converge to a few
+ *   points and their scatter vanishes, so the blocks must agree to a small fraction of the motion's
+ *   size (floor: e.g. 1 % of the probe's peak-to-peak over the revolutions).
+ * - The second is sampling noise: the blocks of a stationary chaotic or quasi-periodic sequence differ
+ *   by chance, by about s sqrt(2 / block) in the mean and s / sqrt(block) in the spread.
+ * - A drift is not noise: a monotone approach (x_k = x* + a mu^k, 0 < mu < 1) moves the mean by about
+ *   3.5 times the blocks' own scatter, whatever its size, and an alternating or spiralling approach
+ *   (mu < 0 or complex) shrinks the steps and the spread; either fails until it is below the
+ *   deterministic tolerance.
+ * - Never settled with fewer than min_samples samples (the run-in), nor with fewer than 2 block + 1.
+ * What it cannot see: a decay too slow to show within two blocks (|mu|^block near 1), and transient
+ * chaos that would fall onto another attractor later. The run-in and the caller's own check of the
+ * recorded samples are the guard against the first; nothing but a longer run guards the second.
+ * ------------------------------------------------------------------------------------------------- */
+
+typedef struct {
+  size_t block;       /* samples per block (25) */
+  size_t min_samples; /* the run-in: no verdict of "settled" below this many samples (50) */
+  double tol_mean;    /* deterministic tolerance on the block means, fraction of the scale (0.01) */
+  double tol_spread;  /* the same on the block standard deviations (0.05) */
+  double z;           /* sampling-noise allowance, in standard errors (3) */
+} gr_settle_options_t;
+
+gr_settle_options_t gr_settle_options_default(void);
+
+/* True when the last 2 * block samples of x (n samples of n_obs coordinates) pass the test above for
+ * every coordinate. floor: n_obs least scales (NULL: none). Allocates nothing; x is not modified. */
+bool gr_settle_stationary(const double *x, size_t n, size_t n_obs, const double *floor,
+                          const gr_settle_options_t *opt);
+
+/* ---------------------------------------------------------------------------------------------------
  * Measured series from CSV
  * ------------------------------------------------------------------------------------------------- */
 

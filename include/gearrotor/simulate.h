@@ -47,6 +47,20 @@ typedef struct {
   char unit[8];  /* "m", "rad", "N", "1" */
 } gr_probe_t;
 
+/* Ends a transient early (gr_simulate, optional). The transient is then recorded like the record, at
+ * samples_per_rev instants per revolution (the probes only, nothing kept); at the end of every
+ * period_revs whole revolutions, check() gets the index of the period (0 first), the probes at that
+ * instant (a Poincare sample) and their extremes lo/hi over that period's instants, and returns true to
+ * end the transient there. The record then starts at that instant, a whole number of periods in, so
+ * in the forcing phase it would have started in. The output instants change the fixed-step grid
+ * slightly (steps end on them), so even a transient that runs to its end is not bit-identical to one
+ * run without a check. */
+typedef struct {
+  double period_revs; /* whole driver revolutions between checks (>= 1) */
+  bool (*check)(void *user, size_t period, const double *values, const double *lo, const double *hi);
+  void *user;
+} gr_transient_stop_t;
+
 typedef struct {
   double speed;               /* driver speed, rad/s */
   gr_forces_options_t forces; /* which forces act */
@@ -61,6 +75,7 @@ typedef struct {
   /* Integrate nothing: only fill out->stats.stability_limit and omega_max, the RK4 stability limit of
    * the system this request would integrate (a study checks its rk4 step at load with it). */
   bool stability_only;
+  const gr_transient_stop_t *transient_stop; /* NULL: the whole transient, without checks */
 } gr_simulate_request_t;
 
 /* A request filled from a study's solver and simulate sections at driver speed `speed` (rad/s: the
@@ -80,6 +95,7 @@ typedef struct {
   double *v_final;
   gr_solve_stats_t stats;
   double wall_seconds;
+  double transient_revs; /* revolutions of transient integrated (less than asked when a check ended it) */
 } gr_simulation_t;
 
 /* The default probes of a model: every gear's six DOF, every mesh's deflection, force and contact

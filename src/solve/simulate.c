@@ -3,6 +3,7 @@
 #include "gearrotor/simulate.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -226,6 +227,34 @@ static double probe_value(const gr_probe_t *p, const record_ctx_t *rc, double t,
   return NAN;
 }
 
+/* The transient under a gr_transient_stop_t: the probes at every output instant go into row (not kept),
+ * their extremes over the current period into lo/hi; at a period's last instant the check decides. */
+typedef struct {
+  record_ctx_t rc;
+  const gr_transient_stop_t *stop;
+  size_t per_period;     /* output instants per period */
+  double *row, *lo, *hi; /* n_probes each, allocated before the integration */
+  size_t stopped_at;     /* output index where the check ended the transient, SIZE_MAX: it did not */
+} transient_ctx_t;
+
+static int record_transient(void *user, size_t index, double t, const double *x, const double *v) {
+  transient_ctx_t *tc = user;
+  const size_t np = tc->rc.sim->n_probes;
+  for (size_t p = 0; p < np; ++p) {
+    const double val = probe_value(&tc->rc.sim->probes[p], &tc->rc, t, x, v);
+    tc->row[p] = val;
+    tc->lo[p] = index % tc->per_period == 0 ? val : fmin(tc->lo[p], val);
+    tc->hi[p] = index % tc->per_period == 0 ? val : fmax(tc->hi[p], val);
+  }
+  if ((index + 1) % tc->per_period)
+    return 0;
+  if (tc->stop->check(tc->stop->user, index / tc->per_period, tc->row, tc->lo, tc->hi)) {
+    tc->stopped_at = index;
+    return 1;
+  }
+  return 0;
+}
+
 static int record(void *user, size_t index, double t, const double *x, const double *v) {
   record_ctx_t *rc = user;
   gr_simulation_t *sim = rc->sim;
@@ -364,7 +393,27 @@ gr_status gr_simulate(const gr_system_t *sys, const gr_model_t *model, const gr_
     v = q + nw;
   }
   /* Sample k sits at the exact instant (transient + k / samples_per_rev) revolutions. */
-  const double t0 = 0, t_first = req->transient_revs * t_rev;
+  double t0 = 0, t_first = req->transient_revs * t_rev;
+  /* A checked transient: its instants, every samples_per_rev-th of a revolution over the whole periods
+   * the transient holds. The arrays are made here, before any step. */
+  const gr_transient_stop_t *ts = req->transient_stop;
+  const size_t per_period =
+      ts && ts->check && ts->period_revs >= 1 ? (size_t)llround(ts->period_revs * req->samples_per_rev) : 0;
+  const size_t n_periods = per_period ? (size_t)floor(req->transient_revs / ts->period_revs + 1e-9) : 0;
+  const size_t n_tr = n_periods * per_period;
+  double *t_tr = NULL, *tr_rows = NULL;
+  out->transient_revs = req->transient_revs;
+  if (n_tr) {
+    t_tr = gr_calloc(n_tr, sizeof *t_tr, err);
+    tr_rows = gr_calloc(3 * out->n_probes, sizeof *tr_rows, err);
+    if (!t_tr || !tr_rows) {
+      GR_FREE_ALL(t_tr, tr_rows);
+      st = GR_E_NOMEM;
+      goto fail;
+    }
+    for (size_t k = 0; k < n_tr; ++k)
+      t_tr[k] = (double)(k + 1) * t_rev / req->samples_per_rev;
+  }
   for (size_t k = 0; k < n_samples; ++k)
     t_out[k] = t_first + (double)k * t_rev / req->samples_per_rev;
 
@@ -381,6 +430,8 @@ gr_status gr_simulate(const gr_system_t *sys, const gr_model_t *model, const gr_
                          .n_guards = n_guards,
                          .guard = n_guards ? eval_guard : NULL};
   if (req->stability_only) {
+    free(t_tr);
+    free(tr_rows);
     st = gr_stability_limit(&ode, GR_SOLVER_RK4, &out->stats.stability_limit, &out->stats.omega_max, err);
     if (st != GR_OK)
       goto fail;
@@ -391,7 +442,52 @@ gr_status gr_simulate(const gr_system_t *sys, const gr_model_t *model, const gr_
   record_ctx_t rctx = {.sim = out, .forces = forces, .reduced = red};
   struct timespec w0, w1;
   clock_gettime(CLOCK_MONOTONIC, &w0);
-  st = gr_integrate(&ode, &req->solver, t0, x, v, t_out, n_samples, record, &rctx, &out->stats, err);
+  st = GR_OK;
+  if (n_tr) {
+    transient_ctx_t tc = {.rc = rctx,
+                          .stop = ts,
+                          .per_period = per_period,
+                          .row = tr_rows,
+                          .lo = tr_rows + out->n_probes,
+                          .hi = tr_rows + 2 * out->n_probes,
+                          .stopped_at = SIZE_MAX};
+    st = gr_integrate(&ode, &req->solver, t0, x, v, t_tr, n_tr, record_transient, &tc, &out->stats, err);
+    if (st == GR_OK) {
+      /* Integrated through t_tr[last]: the record continues from there, or from where the check ended
+       * the transient, which then starts the record. */
+      const size_t last = tc.stopped_at != SIZE_MAX ? tc.stopped_at : n_tr - 1;
+      t0 = t_tr[last];
+      if (tc.stopped_at != SIZE_MAX) {
+        out->transient_revs = (double)(last + 1) / req->samples_per_rev;
+        t_first = t0;
+        for (size_t k = 0; k < n_samples; ++k)
+          t_out[k] = t_first + (double)k * t_rev / req->samples_per_rev;
+      }
+    }
+  }
+  free(t_tr);
+  free(tr_rows);
+  if (st == GR_OK) {
+    gr_solve_stats_t rec;
+    st = gr_integrate(&ode, &req->solver, t0, x, v, t_out, n_samples, record, &rctx, &rec, err);
+    if (n_tr && out->stats.steps) { /* the stats of both runs: counts add, the step range spans both */
+      if (rec.steps) {
+        rec.h_min = fmin(rec.h_min, out->stats.h_min);
+        rec.h_max = fmax(rec.h_max, out->stats.h_max);
+      } else {
+        rec.h_min = out->stats.h_min;
+        rec.h_max = out->stats.h_max;
+      }
+      rec.steps += out->stats.steps;
+      rec.rejected += out->stats.rejected;
+      rec.rhs_evals += out->stats.rhs_evals;
+      rec.jac_evals += out->stats.jac_evals;
+      rec.newton_iters += out->stats.newton_iters;
+      rec.lin_setups += out->stats.lin_setups;
+      rec.event_splits += out->stats.event_splits;
+    }
+    out->stats = rec;
+  }
   clock_gettime(CLOCK_MONOTONIC, &w1);
   out->wall_seconds = (double)(w1.tv_sec - w0.tv_sec) + 1e-9 * (double)(w1.tv_nsec - w0.tv_nsec);
   if (st != GR_OK) {

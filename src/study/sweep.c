@@ -98,7 +98,51 @@ typedef struct {
   size_t series_cap;
   double *t_max, *y_max;
   size_t max_cap;
+  double *settle; /* a checked transient's Poincare samples and each period's extremes (settle_ctx_t) */
+  size_t settle_cap;
 } scratch_t;
+
+/* Ends a simulated point's transient (method AUTO) once its Poincare samples have settled
+ * (gr_settle_stationary, analysis.h), instead of after the fixed count of --transient-revs, which
+ * stays the bound. Why this test: what the record needs from the transient is that its samples no
+ * longer drift, the property the record's own check (settled) asks of it afterwards. The samples of
+ * the probe and of its rate are compared in blocks of 25 forcing periods, mean and spread of the
+ * samples and of their steps, to 1 % and 5 % of the motion (or of 1 % of the probe's peak-to-peak over
+ * those periods, for samples that converge to points) plus the blocks' sampling noise: a chaotic
+ * attractor's samples scatter by chance, a transient's drift or shrink systematically. Checked at the
+ * end of each block from 50 periods on (the run-in). The test is five times stricter than the record's
+ * check, so an early end rarely costs a longer record; when it does, the record's check still runs it
+ * longer as before. --method simulate (the paper's method, the reference) keeps the fixed transient. */
+typedef struct {
+  double *samples, *lo, *hi; /* cap x n_obs each, in s->settle */
+  size_t n_obs, cap;
+  gr_settle_options_t opt;
+} settle_ctx_t;
+
+static bool transient_settled(void *user, size_t period, const double *values, const double *lo,
+                              const double *hi) {
+  settle_ctx_t *c = user;
+  if (period >= c->cap)
+    return false;
+  const size_t m = c->n_obs, n = period + 1;
+  for (size_t j = 0; j < m; ++j) {
+    c->samples[period * m + j] = values[j];
+    c->lo[period * m + j] = lo[j];
+    c->hi[period * m + j] = hi[j];
+  }
+  if (n < c->opt.min_samples || n % c->opt.block)
+    return false;
+  double scale_floor[2] = {0, 0};
+  for (size_t j = 0; j < m && j < 2; ++j) {
+    double a = INFINITY, b = -INFINITY;
+    for (size_t i = n - 2 * c->opt.block; i < n; ++i) {
+      a = fmin(a, c->lo[i * m + j]);
+      b = fmax(b, c->hi[i * m + j]);
+    }
+    scale_floor[j] = 0.01 * (b - a);
+  }
+  return gr_settle_stationary(c->samples, n, m, scale_floor, &c->opt);
+}
 
 int gr_sweep_samples_per_rev(const gr_model_t *model, int requested) {
   return gr_samples_per_rev(model, requested, 5);
@@ -107,7 +151,7 @@ int gr_sweep_samples_per_rev(const gr_model_t *model, int requested) {
 static void scratch_free(scratch_t *s) {
   gr_spectrum_plan_destroy(s->plan);
   gr_spectrum_free(&s->spec);
-  GR_FREE_ALL(s->series, s->t_max, s->y_max);
+  GR_FREE_ALL(s->series, s->t_max, s->y_max, s->settle);
 }
 
 /* Poincare samples of the probe (column 0) and its rate (column 1, when the probe has one): every
@@ -376,6 +420,26 @@ static gr_status run_point(point_ctx_t *c, const gr_sweep_request_t *req, size_t
                    !(req->section_revs > 0) && sys->n_meshes > 0;
   char orbit_note[160] = "";
   size_t strobe_period = 0;
+  /* The transient check of a simulated point (method AUTO only), its buffers made here, once. */
+  settle_ctx_t settle = {.n_obs = c->n_probes, .opt = gr_settle_options_default()};
+  gr_transient_stop_t stop = {.period_revs = period, .check = transient_settled, .user = &settle};
+  if (req->method == GR_SWEEP_METHOD_AUTO && pt->section == GR_SECTION_STROBE && sr.transient_revs > 0) {
+    settle.cap = (size_t)floor(sr.transient_revs / period + 1e-9);
+    if (s->settle_cap < 3 * settle.cap * settle.n_obs) {
+      free(s->settle);
+      s->settle_cap = 3 * settle.cap * settle.n_obs;
+      s->settle = gr_calloc(s->settle_cap, sizeof *s->settle, err);
+      if (!s->settle) {
+        s->settle_cap = 0;
+        return GR_E_NOMEM;
+      }
+    }
+    settle.samples = s->settle;
+    settle.lo = s->settle + settle.cap * settle.n_obs;
+    settle.hi = s->settle + 2 * settle.cap * settle.n_obs;
+    sr.transient_stop = &stop;
+  }
+  char transient_note[120] = "";
   for (int attempt = 0; attempt < 3; ++attempt) {
     gr_simulation_t sim;
     gr_error_t perr;
@@ -395,6 +459,12 @@ static gr_status run_point(point_ctx_t *c, const gr_sweep_request_t *req, size_t
     }
     pt->from_orbit = shot;
     gr_status ps = shot ? GR_OK : gr_simulate(sys, model, &sr, &sim, &perr);
+    if (ps == GR_OK && !shot && sr.transient_stop && sim.transient_revs < sr.transient_revs)
+      snprintf(transient_note, sizeof transient_note,
+               "transient ended after %.0f of %.0f revolutions (Poincare samples settled)",
+               sim.transient_revs, sr.transient_revs);
+    else if (!shot)
+      transient_note[0] = '\0';
     if (ps != GR_OK) {
       pt->status = ps;
       /* Keep the head of the report: it names the point, the time and the solver. */
@@ -468,6 +538,8 @@ static gr_status run_point(point_ctx_t *c, const gr_sweep_request_t *req, size_t
       add_evidence(pt, "; %s", lyap_note);
     if (orbit_note[0])
       add_evidence(pt, "; %s", orbit_note);
+    if (transient_note[0])
+      add_evidence(pt, "; %s", transient_note);
     break;
   }
   return GR_OK;
