@@ -318,7 +318,11 @@ gr_status gr_section_maxima(const double *t, const double *y, size_t n, size_t s
  *   3.5 times the blocks' own scatter, whatever its size, and an alternating or spiralling approach
  *   (mu < 0 or complex) shrinks the steps and the spread; either fails until it is below the
  *   deterministic tolerance.
- * - Never settled with fewer than min_samples samples (the run-in), nor with fewer than 2 block + 1.
+ * - Never settled with fewer than min_samples samples (the run-in), nor with fewer than 2 block.
+ * - Being statistical, it sees a drift or a change of spread of a scattered sequence only when it is
+ *   larger than the allowance: with blocks of 25, a drift of the mean of more than about 0.9 standard
+ *   deviations a block, a change of the spread of more than about 40 %. Smaller ones the caller's
+ *   check of the record (which compares 50 samples with 50) has to find.
  * What it cannot see: a decay too slow to show within two blocks (|mu|^block near 1), and transient
  * chaos that would fall onto another attractor later. The run-in and the caller's own check of the
  * recorded samples are the guard against the first; nothing but a longer run guards the second.

@@ -15,10 +15,14 @@ typedef struct {
   double mean, sd;
 } moments_t;
 
-/* Mean and standard deviation (n - 1) of x[i * stride] or, with steps, of |x[i] - x[i - 1]|, i in
- * [first, first + count). */
+/* Mean and standard deviation (n - 1) of x[i * stride], i in [first, first + count), or with steps of
+ * the count - 1 steps |x[i] - x[i - 1]| inside that block. */
 static moments_t moments(const double *x, size_t stride, size_t first, size_t count, bool steps) {
   double s = 0, ss = 0;
+  if (steps) {
+    ++first;
+    --count;
+  }
   for (size_t i = first; i < first + count; ++i) {
     const double v = steps ? fabs(x[i * stride] - x[(i - 1) * stride]) : x[i * stride];
     s += v;
@@ -43,7 +47,7 @@ bool gr_settle_stationary(const double *x, size_t n, size_t n_obs, const double 
                           const gr_settle_options_t *opt) {
   const gr_settle_options_t o = opt ? *opt : gr_settle_options_default();
   const size_t b = o.block;
-  if (!x || n_obs == 0 || b < 2 || n < o.min_samples || n < 2 * b + 1)
+  if (!x || n_obs == 0 || b < 3 || n < o.min_samples || n < 2 * b)
     return false;
   const size_t first = n - 2 * b;
   for (size_t j = 0; j < n_obs; ++j) {

@@ -12,5 +12,6 @@ target_include_directories(test_solve_linsol PRIVATE ${PROJECT_SOURCE_DIR}/src/s
 # The reduced model in time: linear response and a nonlinear sweep point against the full model.
 gr_test(test_reduced_response SOURCES test_reduced_response.c LIBS gr_study gr_solve gr_config gr_model)
 # Event location of rk4 at the contact switches: order on a dead-zone oscillator, bit-identity of the
-# plain path, and the paper's gear model with the teeth separating.
+# plain path, the paper's gear model with the teeth separating, and a transient ended by its check
+# (gr_transient_stop_t).
 gr_test(test_solve_events SOURCES test_solve_events.c LIBS gr_study gr_solve gr_config gr_model)

@@ -284,6 +284,75 @@ static void test_gear_model_separation(void **state) {
   gr_study_free(&study);
 }
 
+/* gr_transient_stop_t: the check sees every period of the transient and can end it at a whole period. */
+typedef struct {
+  size_t calls, stop_at; /* stop_at: the period (0 first) where the check says settled; SIZE_MAX never */
+  double last_dte, last_lo, last_hi;
+} stop_probe_t;
+
+static bool stop_check(void *user, size_t period, const double *values, const double *lo, const double *hi) {
+  stop_probe_t *p = user;
+  assert_int_equal(period, p->calls);
+  ++p->calls;
+  p->last_dte = values[0];
+  p->last_lo = lo[0];
+  p->last_hi = hi[0];
+  assert_true(lo[0] <= values[0] && values[0] <= hi[0]);
+  return period == p->stop_at;
+}
+
+static void run_stopped(const gr_study_t *study, const gr_model_t *model, double transient, size_t stop_at,
+                        stop_probe_t *probe, gr_simulation_t *sim) {
+  gr_simulate_request_t req =
+      gr_simulate_request_default(study->operating.speed, &study->solver, &study->simulate);
+  req.speed = 6000 * RPM;
+  req.transient_revs = transient;
+  req.revs = 2;
+  req.samples_per_rev = 64;
+  gr_probe_t dte;
+  gr_error_t err;
+  gr_error_init(&err);
+  assert_int_equal(gr_probe_lookup(&study->system, model, "mesh.dte", &dte, &err), GR_OK);
+  req.probes = &dte;
+  req.n_probes = 1;
+  *probe = (stop_probe_t){.stop_at = stop_at};
+  const gr_transient_stop_t stop = {.period_revs = 1, .check = stop_check, .user = probe};
+  req.transient_stop = &stop;
+  assert_int_equal(gr_simulate(&study->system, model, &req, sim, &err), GR_OK);
+}
+
+static void test_transient_stop(void **state) {
+  (void)state;
+  gr_study_t study;
+  gr_model_t model;
+  gr_error_t err;
+  gr_error_init(&err);
+  assert_int_equal(gr_config_load(GR_SOURCE_DIR "/examples/paper-speed-sweep.yaml", &study, &err), GR_OK);
+  assert_int_equal(gr_study_build_model(&study, &model, &err), GR_OK);
+  const double t_rev = 2 * GR_PI / (6000 * RPM);
+  stop_probe_t a, b;
+  gr_simulation_t sa, sb;
+  /* Ended by the check after its third period: the record starts 3 revolutions in. */
+  run_stopped(&study, &model, 6, 2, &a, &sa);
+  assert_int_equal(a.calls, 3);
+  assert_true(sa.transient_revs == 3.0);
+  assert_true(fabs(sa.t[0] - 3 * t_rev) < 1e-12 * t_rev);
+  assert_int_equal(sa.n_samples, 2 * 64 + 1);
+  /* The check's sample is the state the record starts from. */
+  assert_true(sa.values[0] == a.last_dte);
+  /* A transient of 3 whose check never ends it: every period checked, the same steps, the same record. */
+  run_stopped(&study, &model, 3, SIZE_MAX, &b, &sb);
+  assert_int_equal(b.calls, 3);
+  assert_true(sb.transient_revs == 3.0);
+  assert_memory_equal(sa.values, sb.values, sa.n_samples * sizeof *sa.values);
+  assert_memory_equal(sa.x_final, sb.x_final, sa.n_dof * sizeof *sa.x_final);
+  assert_true(a.last_lo < a.last_hi); /* the extremes over a period of a moving probe */
+  gr_simulation_free(&sa);
+  gr_simulation_free(&sb);
+  gr_model_free(&model);
+  gr_study_free(&study);
+}
+
 /* solver.events: true by default, false switches location off, anything else is refused. */
 static void test_events_key(void **state) {
   (void)state;
@@ -308,10 +377,9 @@ static void test_events_key(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_deadzone_order),
-      cmocka_unit_test(test_plain_bit_identical),
-      cmocka_unit_test(test_gear_model_separation),
-      cmocka_unit_test(test_events_key),
+      cmocka_unit_test(test_deadzone_order),        cmocka_unit_test(test_plain_bit_identical),
+      cmocka_unit_test(test_gear_model_separation), cmocka_unit_test(test_events_key),
+      cmocka_unit_test(test_transient_stop),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
