@@ -348,6 +348,22 @@ done:
   return st;
 }
 
+/* The multipliers of w->mono, the probes at y and the stability of a point whose orbit and monodromy
+ * are set; frees the point on failure. */
+static gr_status point_finish(gr__orbit_ws_t *w, double p, const double *y, gr_orbit_point_t *pt,
+                              gr_error_t *err) {
+  gr_status st = gr_orbit_floquet(pt->n, w->mono, pt->mu_re, pt->mu_im, err);
+  if (st == GR_OK && pt->n_probes)
+    st = w->pb->probe(w->pb->ctx, p, y, pt->probes, err);
+  if (st != GR_OK) {
+    gr_orbit_point_free(pt);
+    return st;
+  }
+  pt->max_abs_mu = hypot(pt->mu_re[0], pt->mu_im[0]);
+  pt->stable = pt->max_abs_mu < 1;
+  return GR_OK;
+}
+
 gr_status gr__orbit_linearize(gr__orbit_ws_t *w, const double *u, gr_orbit_point_t *pt, gr_error_t *err) {
   const size_t n = w->n, n1 = n + 1;
   const double p = u[n] * w->p_scale;
@@ -383,15 +399,7 @@ gr_status gr__orbit_linearize(gr__orbit_ws_t *w, const double *u, gr_orbit_point
   for (size_t i = 0; i < n; ++i)
     r = fmax(r, fabs(w->yN[i] - y[i]) / w->scale[i]);
   pt->residual = r;
-  if ((st = gr_orbit_floquet(n, w->mono, pt->mu_re, pt->mu_im, err)) == GR_OK && pt->n_probes)
-    st = w->pb->probe(w->pb->ctx, p, y, pt->probes, err);
-  if (st != GR_OK) {
-    gr_orbit_point_free(pt);
-    return st;
-  }
-  pt->max_abs_mu = hypot(pt->mu_re[0], pt->mu_im[0]);
-  pt->stable = pt->max_abs_mu < 1;
-  return GR_OK;
+  return point_finish(w, p, y, pt, err);
 }
 
 gr_status gr__orbit_tangent(gr__orbit_ws_t *w, const double *prev, double *tan, gr_error_t *err) {
@@ -496,16 +504,7 @@ static gr_status sub_point(gr__orbit_ws_t *w, double p, const double *y, double 
   }
   memcpy(pt->y, y, n * sizeof *y);
   memcpy(pt->mono, w->mono, n * n * sizeof *pt->mono);
-  gr_status st = gr_orbit_floquet(n, w->mono, pt->mu_re, pt->mu_im, err);
-  if (st == GR_OK && pt->n_probes)
-    st = w->pb->probe(w->pb->ctx, p, y, pt->probes, err);
-  if (st != GR_OK) {
-    gr_orbit_point_free(pt);
-    return st;
-  }
-  pt->max_abs_mu = hypot(pt->mu_re[0], pt->mu_im[0]);
-  pt->stable = pt->max_abs_mu < 1;
-  return GR_OK;
+  return point_finish(w, p, y, pt, err);
 }
 
 /* Chord iterations from y (n, updated to the last iterate). *found says whether they converged to
