@@ -255,6 +255,13 @@ static void coverage_text(const gr_study_case_t *c, char *buf, size_t len) {
   else if (cv->covered)
     snprintf(buf + n, len - (size_t)n,
              ", and the highest tracked mode stays at or above %.0f Hz over the diagram.", cv->f_top_hz);
+  else if (cv->complete_hz > 0 && cv->complete_hz < cv->f_need_hz)
+    snprintf(
+        buf + n, len - (size_t)n,
+        ", but the modes are known only up to %.0f Hz (the highest tracked one falls to %.0f Hz): above, "
+        "the roots crowd where damping makes them overdamped, and modes up to %.0f Hz may be missing "
+        "from the diagram.",
+        cv->complete_hz, cv->f_top_hz, cv->f_need_hz);
   else
     snprintf(
         buf + n, len - (size_t)n,
@@ -288,7 +295,7 @@ static json_t *campbell_json(const ctx_t *x, const gr_study_case_t *c, const cha
   json_object_set_new(o, "f_need_hz", json_real(m->cover.f_need_hz));
   json_object_set_new(o, "f_top_hz", num(m->cover.f_top_hz));
   json_object_set_new(o, "covered", json_boolean(m->cover.covered));
-  char text[600];
+  char text[800];
   coverage_text(c, text, sizeof text);
   json_object_set_new(o, "coverage", json_string(text));
   json_object_set_new(o, "order_margin_percent", json_real(100 * m->order_margin));
