@@ -12,10 +12,10 @@ function(gr_module name)
   target_link_libraries(gr_${name} PUBLIC ${ARG_DEPS})
 endfunction()
 
-gr_module(core DEPS ${GR_LIBM})
+gr_module(core DEPS ${GR_LIBM} Threads::Threads)
 gr_module(ode DEPS gr_core PkgConfig::GR_BLAS)
 gr_module(config DEPS gr_core gr_model PkgConfig::GR_YAML)
-gr_module(model DEPS gr_core PkgConfig::GR_LAPACKE PkgConfig::GR_BLAS)
+gr_module(model DEPS gr_core PkgConfig::GR_LAPACKE PkgConfig::GR_BLAS PkgConfig::GR_ARPACK)
 gr_module(modal DEPS gr_model PkgConfig::GR_LAPACKE PkgConfig::GR_BLAS PkgConfig::GR_ARPACK GR_UMFPACK
           Threads::Threads)
 gr_module(study DEPS gr_orbit gr_modal gr_solve gr_analysis gr_model gr_config Threads::Threads

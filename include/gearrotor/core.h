@@ -50,6 +50,16 @@ int gr_status_exit_code(gr_status status);
 /* Revolutions per minute in one rad/s: speeds are rad/s inside, rpm wherever a person reads them. */
 #define GR_RPM_PER_RAD_S (60.0 / (2.0 * GR_PI))
 
+/* ARPACK (the sparse eigensolvers of modal and of the reduced model) keeps its state between
+ * reverse-communication calls in Fortran SAVE variables: it is not re-entrant, so every user holds
+ * this one lock around a whole solve. */
+void gr_arpack_lock(void);
+void gr_arpack_unlock(void);
+/* A fixed start vector with no special structure (a hash of the index, values in [0.5, 1.5), so every
+ * mode gets a share): ARPACK's own random start advances its seed with every call, so a result would
+ * depend on which thread solved what before. */
+void gr_arpack_start_vector(double *v, size_t n);
+
 #define GR_ERROR_TEXT_MAX 8192
 
 /* A list of error lines. The first error's status is kept; later lines are appended

@@ -227,6 +227,9 @@ gr_status gr_mesh_iso6336(const gr_gear_t *driver, const gr_gear_t *driven, doub
  * When it is built, its undamped frequencies at `speed` (with G, mean mesh stiffness, in-contact
  * bearings) are compared with the full model's below f_limit; auto adds modes until they agree. */
 
+/* Interiors of this many DOF or more are solved in band storage (gr_reduce_options_t.dense). */
+#define GR_REDUCE_BANDED_MIN_DOF 400
+
 typedef struct {
   int modes;        /* fixed-interface modes kept; 0 = auto (the fewest that meet the bound) */
   double speed;     /* driver speed of the check, rad/s: the top of the study's speeds */
@@ -237,6 +240,11 @@ typedef struct {
    * would use (the sparse path of modal for a large model); NULL: computed here. */
   const double *f_full;
   size_t n_f_full;
+  /* The interior is solved densely whatever its size (tests compare the banded path with it). By
+   * default an interior of GR_REDUCE_BANDED_MIN_DOF or more whose matrices are banded (every model of shafts
+   * joined only through gears and bearings) is solved in band storage: banded Cholesky and LU, and its lowest
+   * fixed-interface modes by shift-invert Lanczos (ARPACK), at a cost linear in its size. */
+  bool dense;
 } gr_reduce_options_t;
 
 struct gr_reduced {
@@ -248,6 +256,7 @@ struct gr_reduced {
   size_t n_modes;        /* fixed-interface modes kept */
   size_t n_static;       /* static correction vectors (gravity, torques away from the boundary) */
   bool auto_modes;       /* n_modes chosen by the check */
+  bool banded;           /* the interior was solved in band storage (see gr_reduce_options_t.dense) */
   double *T;             /* n_full x model.n_dof, column-major: x = T q */
   double *P;             /* model.n_dof x n_full: q = P x, exact for x in the span of T */
   double speed;          /* rad/s, the speed of the check */

@@ -17,17 +17,15 @@
  * - Rigid-body subspace: the null space of K relative to M, from the symmetric problem
  *   K phi = w^2 M phi in shift-invert mode (ARPACK dsaupd, mode 3, M inner product), so the vectors
  *   come M-orthonormal as the dense path's dsygvd gives them.
- * - ARPACK keeps its state between reverse-communication calls in Fortran SAVE variables: it is not
- *   re-entrant, so one lock serialises its use across threads (Campbell workers). The sparse LU and
- *   everything else stay per context.
- * - Start vectors are fixed (not ARPACK's random generator, whose seed advances with every call), so a
- *   result does not depend on which thread solved which speed before.
+ * - ARPACK is not re-entrant: gr_arpack_lock (core.h) serialises its use across threads (Campbell
+ *   workers, the reduced model's build). The sparse LU and everything else stay per context.
+ * - Start vectors are fixed (gr_arpack_start_vector), so a result does not depend on which thread
+ *   solved which speed before.
  */
 #include "modal_internal.h"
 
 #include <arpack.h>
 #include <math.h>
-#include <pthread.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -55,21 +53,6 @@
 #define GR_SPARSE_NEV_MARGIN 8
 /* Rigid-body modes a shaft can have (6 DOF per node) plus room to see the first flexible one. */
 #define GR_SPARSE_RIGID_EXTRA 4
-
-static pthread_mutex_t arpack_lock = PTHREAD_MUTEX_INITIALIZER;
-
-/* A deterministic start vector with no special structure: a fixed hash of the index. */
-static void start_vector(double *v, size_t n) {
-  uint64_t x = 0x9E3779B97F4A7C15u;
-  for (size_t i = 0; i < n; i++) {
-    x ^= x >> 30;
-    x *= 0xBF58476D1CE4E5B9u;
-    x ^= x >> 27;
-    x *= 0x94D049BB133111EBu;
-    x ^= x >> 31;
-    v[i] = 0.5 + (double)(x >> 11) / 9007199254740992.0; /* in [0.5, 1.5): every mode gets a share */
-  }
-}
 
 /* The union pattern of K, C, G and M in compressed columns, with each matrix's values on it. */
 static gr_status build_pattern(gr__modal_sparse_t *sp, const gr_model_t *model, gr_error_t *err) {
@@ -288,13 +271,13 @@ gr_status gr__sparse_rigid(gr__modal_sparse_t *sp, gr__sparse_work_t *w, size_t 
     return st;
   if (singular)
     return gr_error_add(err, GR_E_NUMERIC, "modal: K - s M is singular at s = %g (rad/s)^2", shift);
-  start_vector(w->resid, n);
+  gr_arpack_start_vector(w->resid, n);
   a_int ido = 0, info = 1, iparam[11] = {0}, ipntr[14] = {0};
   iparam[0] = 1;
   iparam[2] = GR_SPARSE_MAX_RESTARTS;
   iparam[6] = 3;
   const a_int lworkl = (a_int)(ncv * ncv + 8 * ncv);
-  pthread_mutex_lock(&arpack_lock);
+  gr_arpack_lock();
   for (;;) {
     dsaupd_c(&ido, "G", (a_int)n, "LM", (a_int)nev, GR_SPARSE_RIGID_TOL, w->resid, (a_int)ncv, w->v, (a_int)n,
              iparam, ipntr, w->workd, w->workl, lworkl, &info);
@@ -319,7 +302,7 @@ gr_status gr__sparse_rigid(gr__modal_sparse_t *sp, gr__sparse_work_t *w, size_t 
     if (info2 != 0)
       info = info2;
   }
-  pthread_mutex_unlock(&arpack_lock);
+  gr_arpack_unlock();
   if (info < 0 || nconv < (a_int)nev)
     return gr_error_add(err, GR_E_NUMERIC,
                         "modal: the rigid-body search (Lanczos) did not converge (ARPACK info %d, %d of %zu)",
@@ -376,7 +359,7 @@ static gr_status state_arnoldi(const gr__modal_sparse_t *sp, gr__sparse_work_t *
   gr_status st = arpack_arrays(w, dim, nev, ncv, err);
   if (st != GR_OK)
     return st;
-  start_vector(w->resid, dim);
+  gr_arpack_start_vector(w->resid, dim);
   /* Velocities in units of |s| times displacements: both halves of a state vector then weigh alike
    * for the modes near the shift, which keeps OP closer to normal (measured on the seed system at
    * 500 DOF: frequencies agree with dense LAPACK to 1e-10 instead of 2e-9). */
@@ -386,7 +369,7 @@ static gr_status state_arnoldi(const gr__modal_sparse_t *sp, gr__sparse_work_t *
   iparam[2] = GR_SPARSE_MAX_RESTARTS;
   iparam[6] = 1;
   const a_int lworkl = (a_int)(3 * ncv * ncv + 6 * ncv);
-  pthread_mutex_lock(&arpack_lock);
+  gr_arpack_lock();
   for (;;) {
     dnaupd_c(&ido, "I", (a_int)dim, "LM", (a_int)nev, GR_SPARSE_TOL, w->resid, (a_int)ncv, w->v, (a_int)dim,
              iparam, ipntr, w->workd, w->workl, lworkl, &info);
@@ -415,7 +398,7 @@ static gr_status state_arnoldi(const gr__modal_sparse_t *sp, gr__sparse_work_t *
     if (info2 != 0)
       info = info2;
   }
-  pthread_mutex_unlock(&arpack_lock);
+  gr_arpack_unlock();
   *info_out = info;
   *nconv_out = nconv;
   return GR_OK;

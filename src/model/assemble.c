@@ -545,13 +545,19 @@ gr_status gr_model_size(const gr_system_t *sys, gr_model_size_t *out, gr_error_t
 }
 
 /* The bytes the model needs, as measured (bench/bench_memory_estimate.sh): the build holds its six
- * n x n matrices (M, K, C, G, K_struct, C_struct) and one shaft's gyroscopic part; the reduction then
- * adds the interior's three (modes, LU, M_ii, and dsygvd's workspace) and the full model's first-order
- * form for its frequency check (A 4 n^2, M^-1 [K G] 2 n^2, the Cholesky factor n^2). Measured 14.3 to
- * 14.7 n^2 doubles over 1000 to 2000 DOF with the reduction, which the 16 here bounds. */
+ * n x n matrices (M, K, C, G, K_struct, C_struct) and one shaft's gyroscopic part. A small model's
+ * reduction then adds the dense interior (modes, LU, M_ii, and dsygvd's workspace) and the full
+ * model's first-order form for its frequency check (A 4 n^2, M^-1 [K G] 2 n^2, the Cholesky factor
+ * n^2): measured 14.3 to 14.7 n^2 doubles over 1000 to 2000 DOF before large models took the banded
+ * path, which the 16 here bounds. From GR_REDUCE_BANDED_MIN_DOF (interior DOF; the boundary adds a few dozen)
+ * the interior is banded and the check's frequencies come from the sparse eigensolver, which adds O(n) only:
+ * one revolution of the seed system at 3012 DOF (`simulate --revs 1`, the build, its reduction and the
+ * response) peaked at 9.6 n^2. */
 double gr_model_build_bytes(size_t n_dof, bool reduction) {
   const double n2 = (double)n_dof * (double)n_dof * sizeof(double);
-  return (reduction ? 16.0 : 7.0) * n2;
+  if (!reduction)
+    return 7.0 * n2;
+  return (n_dof >= GR_REDUCE_BANDED_MIN_DOF ? 10.5 : 16.0) * n2;
 }
 
 double gr_model_bytes(size_t n_dof) {

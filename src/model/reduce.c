@@ -8,10 +8,17 @@
  * torques applied away from the boundary), so the static equilibrium lies in the reduced space.
  * Because the mesh and the nonlinear bearings touch boundary DOF only, K and K_struct differ only in
  * their boundary block: one basis serves both, and the force elements run unchanged on the reduced
- * coordinates with their DOF indices remapped. */
+ * coordinates with their DOF indices remapped.
+ *
+ * Cost: the dense interior solve (every fixed-interface mode by dsygvd, LU by dgetrf) and the dense
+ * projections T^T X T grow as ni^3 and n^2 nr; a large model whose interior is banded takes band
+ * storage instead (banded Cholesky and LU, the lowest modes by shift-invert Lanczos, projections
+ * through the sparse full matrices), linear in n: 8.5 s of interior solve plus 0.85 s per trial
+ * basis became 0.3 s and 0.03 s at 3012 DOF. */
 #include "gearrotor/forces.h"
 #include "gearrotor/model.h"
 
+#include <arpack.h>
 #include <cblas.h>
 #include <lapacke.h>
 #include <math.h>
@@ -33,22 +40,77 @@ typedef struct {
   size_t *node_red; /* full node -> whole node of the reduced model, NONE */
 } partition_t;
 
-/* Interior operators shared by every trial number of modes. */
+/* Banded storage pays while the half-bandwidth is a small share of the interior (a shaft element
+ * couples two nodes: 11 for one FE chain; couplings across shafts widen it). */
+#define BANDED_MAX_SHARE 0.125
+/* Fixed-interface modes computed at first on the banded path; doubled when the search needs more. */
+#define BANDED_FIRST_MODES 48
+/* Lanczos on the banded interior: the shift sits just left of zero, so K_s - shift M_ii is positive
+ * definite (Cholesky) while the lowest modes, nearest it, converge first; Lanczos vectors beyond twice
+ * the modes asked; restarts; and the relative residual, well below what the frequency check resolves. */
+#define LANCZOS_SHIFT        (-39.47841760435743) /* -(2 pi 1 Hz)^2 */
+#define LANCZOS_SPARE        20
+#define LANCZOS_MAX_RESTARTS 300
+#define LANCZOS_TOL          1e-12
+
+/* Interior operators shared by every trial number of modes. The dense path keeps every
+ * fixed-interface mode; the banded one the lowest n_modes, extended on demand. */
 typedef struct {
+  size_t ni, n_modes;
+  bool banded;
+  size_t kd;      /* half-bandwidth of K_ii and M_ii (banded path) */
   double *phi_ib; /* ni x nb: constraint modes -K_ii^-1 K_ib */
-  double *modes;  /* ni x ni: fixed-interface modes, M_ii-orthonormal, ascending */
-  double *w2;     /* ni: their eigenvalues (rad/s)^2 */
-  double *lu;     /* ni x ni: LU of K_ii, for the static vectors */
+  double *modes;  /* ni x n_modes: fixed-interface modes, M_ii-orthonormal, ascending */
+  double *w2;     /* n_modes: their eigenvalues (rad/s)^2 */
+  double *lu;     /* LU of K_ii: ni x ni (dense) or (3 kd + 1) x ni band storage */
   lapack_int *ipiv;
-  double *Mii; /* ni x ni */
+  double *Mii;   /* ni x ni (dense) or (kd + 1) x ni, lower band */
+  double *Kband; /* (kd + 1) x ni: lower band of the symmetric part of K_ii (banded path) */
+  double *Kchol; /* (kd + 1) x ni: Cholesky factor of Kband - LANCZOS_SHIFT M_ii (banded path) */
+  double w2_top; /* the highest eigenvalue (dense) or a lower bound of it (banded) */
 } interior_t;
+
+/* The full model's matrices in compressed columns, for the products with T. */
+typedef struct {
+  size_t *colp, *row;
+  double *val;
+} csc_t;
 
 static void partition_free(partition_t *p) {
   GR_FREE_ALL(p->map, p->bnd, p->inr, p->node_red);
 }
 
 static void interior_free(interior_t *in) {
-  GR_FREE_ALL(in->phi_ib, in->modes, in->w2, in->lu, in->ipiv, in->Mii);
+  GR_FREE_ALL(in->phi_ib, in->modes, in->w2, in->lu, in->ipiv, in->Mii, in->Kband, in->Kchol);
+}
+
+static void csc_free(csc_t *c) {
+  GR_FREE_ALL(c->colp, c->row, c->val);
+}
+
+static gr_status csc_build(const double *X, size_t n, csc_t *c, gr_error_t *err) {
+  memset(c, 0, sizeof *c);
+  size_t nnz = 0;
+  for (size_t i = 0; i < n * n; ++i)
+    nnz += X[i] != 0.0;
+  c->colp = malloc((n + 1) * sizeof *c->colp);
+  c->row = malloc((nnz ? nnz : 1) * sizeof *c->row);
+  c->val = malloc((nnz ? nnz : 1) * sizeof *c->val);
+  if (!c->colp || !c->row || !c->val) {
+    csc_free(c);
+    return gr_error_add(err, GR_E_NOMEM, "reduce: out of memory");
+  }
+  size_t k = 0;
+  for (size_t j = 0; j < n; ++j) {
+    c->colp[j] = k;
+    for (size_t i = 0; i < n; ++i)
+      if (X[i + n * j] != 0.0) {
+        c->row[k] = i;
+        c->val[k++] = X[i + n * j];
+      }
+  }
+  c->colp[n] = k;
+  return GR_OK;
 }
 
 static void add_boundary(partition_t *p, size_t dof) {
@@ -110,8 +172,8 @@ static void submatrix(const double *A, size_t n, const size_t *rows, size_t nr, 
       out[i + nr * j] = A[rows[i] + n * cols[j]];
 }
 
-static gr_status interior_build(const gr_model_t *m, const partition_t *p, interior_t *in, gr_error_t *err) {
-  memset(in, 0, sizeof *in);
+static gr_status interior_build_dense(const gr_model_t *m, const partition_t *p, interior_t *in,
+                                      gr_error_t *err) {
   const size_t n = p->n, ni = p->ni, nb = p->nb;
   in->phi_ib = malloc((ni * nb > 0 ? ni * nb : 1) * sizeof(double));
   in->modes = malloc(ni * ni * sizeof(double));
@@ -140,13 +202,8 @@ static gr_status interior_build(const gr_model_t *m, const partition_t *p, inter
                       (int)info);
     goto done;
   }
-  if (!(in->w2[0] > 1e-12 * in->w2[ni - 1])) {
-    st = gr_error_add(err, GR_E_INPUT,
-                      "reduce: with the gears and bearings held, the rest of the structure can still move "
-                      "freely (lowest fixed-interface eigenvalue %g); no reduced model",
-                      in->w2[0]);
-    goto done;
-  }
+  in->n_modes = ni;
+  in->w2_top = in->w2[ni - 1];
   submatrix(m->K_struct, n, p->inr, ni, p->bnd, nb, in->phi_ib);
   for (size_t i = 0; i < ni * nb; ++i)
     in->phi_ib[i] = -in->phi_ib[i];
@@ -159,15 +216,214 @@ static gr_status interior_build(const gr_model_t *m, const partition_t *p, inter
                       (int)info);
 done:
   free(Mw);
+  return st;
+}
+
+/* Largest |r - c| over the nonzero entries of A(inr, inr). */
+static size_t interior_bandwidth(const double *A, size_t n, const size_t *inr, size_t ni) {
+  size_t kd = 0;
+  for (size_t c = 0; c < ni; ++c) {
+    const double *col = A + n * inr[c];
+    for (size_t r = 0; r < ni; ++r)
+      if (col[inr[r]] != 0.0) {
+        const size_t d = r > c ? r - c : c - r;
+        if (d > kd)
+          kd = d;
+      }
+  }
+  return kd;
+}
+
+/* y = M_ii x. */
+static void interior_mass(const interior_t *in, const double *x, double *y) {
+  const int ni = (int)in->ni;
+  if (in->banded)
+    cblas_dsbmv(CblasColMajor, CblasLower, ni, (int)in->kd, 1.0, in->Mii, (int)in->kd + 1, x, 1, 0.0, y, 1);
+  else
+    cblas_dgemv(CblasColMajor, CblasNoTrans, ni, ni, 1.0, in->Mii, ni, x, 1, 0.0, y, 1);
+}
+
+/* The lowest `want` fixed-interface modes by shift-invert Lanczos (ARPACK dsaupd, mode 3:
+ * OP = (K_s - sigma M_ii)^-1 M_ii in the M_ii inner product, so the vectors come M_ii-orthonormal as
+ * dsygvd's do), with the banded Cholesky factor of K_s - sigma M_ii. Banded LAPACK (dsbgvx) would form
+ * the ni x ni reduction matrix, ni^3 again: 18 s at 3012 DOF. Replaces any modes held before. */
+static gr_status lanczos_modes(interior_t *in, size_t want, gr_error_t *err) {
+  const size_t ni = in->ni;
+  if (want > ni - 1)
+    want = ni - 1; /* ARPACK finds at most n - 1 */
+  size_t ncv = 2 * want + LANCZOS_SPARE;
+  if (ncv > ni)
+    ncv = ni;
+  const size_t lworkl = ncv * ncv + 8 * ncv;
+  double *resid = malloc(ni * sizeof *resid), *v = malloc(ni * ncv * sizeof *v);
+  double *workd = malloc(3 * ni * sizeof *workd), *workl = malloc(lworkl * sizeof *workl);
+  double *d = malloc(ncv * sizeof *d), *z = malloc(ni * want * sizeof *z), *w = malloc(want * sizeof *w);
+  int *select = malloc(ncv * sizeof *select);
+  gr_status st = GR_OK;
+  if (!resid || !v || !workd || !workl || !d || !z || !w || !select) {
+    st = gr_error_add(err, GR_E_NOMEM, "reduce: out of memory");
+    goto done;
+  }
+  gr_arpack_start_vector(resid, ni);
+  a_int ido = 0, info = 1, iparam[11] = {0}, ipntr[11] = {0};
+  iparam[0] = 1;
+  iparam[2] = LANCZOS_MAX_RESTARTS;
+  iparam[6] = 3;
+  const lapack_int band = (lapack_int)in->kd, ld = band + 1;
+  gr_arpack_lock();
+  for (;;) {
+    dsaupd_c(&ido, "G", (a_int)ni, "LM", (a_int)want, LANCZOS_TOL, resid, (a_int)ncv, v, (a_int)ni, iparam,
+             ipntr, workd, workl, (a_int)lworkl, &info);
+    double *x = workd + ipntr[0] - 1, *y = workd + ipntr[1] - 1;
+    if (ido == -1 || ido == 1) {
+      if (ido == -1)
+        interior_mass(in, x, y);
+      else
+        memcpy(y, workd + ipntr[2] - 1, ni * sizeof *y);
+      LAPACKE_dpbtrs(LAPACK_COL_MAJOR, 'L', (lapack_int)ni, band, 1, in->Kchol, ld, y, (lapack_int)ni);
+    } else if (ido == 2) {
+      interior_mass(in, x, y);
+    } else {
+      break;
+    }
+  }
+  const a_int nconv = iparam[4];
+  if (info >= 0 && nconv >= (a_int)want) {
+    a_int info2 = 0;
+    dseupd_c(1, "A", select, d, z, (a_int)ni, LANCZOS_SHIFT, "G", (a_int)ni, "LM", (a_int)want, LANCZOS_TOL,
+             resid, (a_int)ncv, v, (a_int)ni, iparam, ipntr, workd, workl, (a_int)lworkl, &info2);
+    if (info2 != 0)
+      info = info2;
+  }
+  gr_arpack_unlock();
+  if (info < 0 || nconv < (a_int)want) {
+    st = gr_error_add(
+        err, GR_E_NUMERIC,
+        "reduce: the fixed-interface modes (Lanczos) did not converge (ARPACK info %d, %d of %zu)", (int)info,
+        (int)nconv, want);
+    goto done;
+  }
+  /* ascending eigenvalue, vectors alongside (dseupd's order is not promised) */
+  for (size_t i = 1; i < want; ++i)
+    for (size_t j = i; j > 0 && d[j - 1] > d[j]; --j) {
+      const double t = d[j];
+      d[j] = d[j - 1];
+      d[j - 1] = t;
+      cblas_dswap((int)ni, z + ni * j, 1, z + ni * (j - 1), 1);
+    }
+  memcpy(w, d, want * sizeof *w);
+  free(in->modes);
+  free(in->w2);
+  in->modes = z;
+  in->w2 = w;
+  in->n_modes = want;
+  z = w = NULL;
+done:
+  GR_FREE_ALL(resid, v, workd, workl, d, z, w, select);
+  return st;
+}
+
+/* The banded path: LU of K_ii in band storage (dgbtrf), M_ii and the symmetric part of K_ii as lower
+ * bands, and the first BANDED_FIRST_MODES modes. */
+static gr_status interior_build_banded(const gr_model_t *m, const partition_t *p, interior_t *in,
+                                       gr_error_t *err) {
+  const size_t n = p->n, ni = p->ni, nb = p->nb, kd = in->kd, ld = kd + 1, ldlu = 3 * kd + 1;
+  in->phi_ib = malloc((ni * nb > 0 ? ni * nb : 1) * sizeof(double));
+  in->lu = calloc(ldlu * ni, sizeof(double));
+  in->ipiv = malloc(ni * sizeof(lapack_int));
+  in->Mii = calloc(ld * ni, sizeof(double));
+  in->Kband = calloc(ld * ni, sizeof(double));
+  in->Kchol = malloc(ld * ni * sizeof(double));
+  if (!in->phi_ib || !in->lu || !in->ipiv || !in->Mii || !in->Kband || !in->Kchol)
+    return gr_error_add(err, GR_E_NOMEM, "reduce: out of memory");
+  in->w2_top = 0;
+  for (size_t c = 0; c < ni; ++c) {
+    const size_t lo = c > kd ? c - kd : 0, hi = c + kd < ni ? c + kd : ni - 1;
+    for (size_t r = lo; r <= hi; ++r)
+      in->lu[2 * kd + r - c + ldlu * c] = m->K_struct[p->inr[r] + n * p->inr[c]];
+    for (size_t r = c; r <= hi; ++r) {
+      const size_t R = p->inr[r], C = p->inr[c];
+      in->Kband[r - c + ld * c] = 0.5 * (m->K_struct[R + n * C] + m->K_struct[C + n * R]);
+      in->Mii[r - c + ld * c] = m->M[R + n * C];
+    }
+    /* a Rayleigh quotient: the highest eigenvalue is at least K_cc / M_cc */
+    if (in->Mii[ld * c] > 0)
+      in->w2_top = fmax(in->w2_top, in->Kband[ld * c] / in->Mii[ld * c]);
+  }
+  for (size_t i = 0; i < ld * ni; ++i)
+    in->Kchol[i] = in->Kband[i] - LANCZOS_SHIFT * in->Mii[i];
+  lapack_int info =
+      LAPACKE_dpbtrf(LAPACK_COL_MAJOR, 'L', (lapack_int)ni, (lapack_int)kd, in->Kchol, (lapack_int)ld);
+  if (info != 0)
+    return gr_error_add(
+        err, GR_E_INPUT,
+        "reduce: with the gears and bearings held, the rest of the structure can still move "
+        "freely (the interior stiffness is not positive definite: dpbtrf info %d); no reduced "
+        "model",
+        (int)info);
+  gr_status st = lanczos_modes(in, BANDED_FIRST_MODES, err);
+  if (st != GR_OK)
+    return st;
+  submatrix(m->K_struct, n, p->inr, ni, p->bnd, nb, in->phi_ib);
+  for (size_t i = 0; i < ni * nb; ++i)
+    in->phi_ib[i] = -in->phi_ib[i];
+  info = LAPACKE_dgbtrf(LAPACK_COL_MAJOR, (lapack_int)ni, (lapack_int)ni, (lapack_int)kd, (lapack_int)kd,
+                        in->lu, (lapack_int)ldlu, in->ipiv);
+  if (info == 0 && nb > 0)
+    info = LAPACKE_dgbtrs(LAPACK_COL_MAJOR, 'N', (lapack_int)ni, (lapack_int)kd, (lapack_int)kd,
+                          (lapack_int)nb, in->lu, (lapack_int)ldlu, in->ipiv, in->phi_ib, (lapack_int)ni);
+  if (info != 0)
+    return gr_error_add(err, GR_E_NUMERIC, "reduce: interior stiffness is singular (dgbtrf/dgbtrs info %d)",
+                        (int)info);
+  return GR_OK;
+}
+
+static gr_status interior_build(const gr_model_t *m, const partition_t *p, bool dense, interior_t *in,
+                                gr_error_t *err) {
+  memset(in, 0, sizeof *in);
+  in->ni = p->ni;
+  if (p->ni >= GR_REDUCE_BANDED_MIN_DOF && !dense) {
+    in->kd = interior_bandwidth(m->K_struct, p->n, p->inr, p->ni);
+    const size_t kd_m = interior_bandwidth(m->M, p->n, p->inr, p->ni);
+    if (kd_m > in->kd)
+      in->kd = kd_m;
+    in->banded = (double)in->kd <= BANDED_MAX_SHARE * (double)p->ni;
+  }
+  gr_status st = in->banded ? interior_build_banded(m, p, in, err) : interior_build_dense(m, p, in, err);
+  if (st == GR_OK && !(in->w2[0] > 1e-12 * in->w2_top))
+    st = gr_error_add(err, GR_E_INPUT,
+                      "reduce: with the gears and bearings held, the rest of the structure can still move "
+                      "freely (lowest fixed-interface eigenvalue %g); no reduced model",
+                      in->w2[0]);
   if (st != GR_OK)
     interior_free(in);
   return st;
 }
 
+/* At least `count` fixed-interface modes held (the banded path computes more on demand, doubling). */
+static gr_status interior_ensure_modes(interior_t *in, size_t count, gr_error_t *err) {
+  if (count <= in->n_modes || in->n_modes == in->ni)
+    return GR_OK;
+  size_t want = 2 * in->n_modes;
+  if (want < count)
+    want = count;
+  return lanczos_modes(in, want, err);
+}
+
+/* b (ni x nrhs) := K_ii^-1 b. */
+static void interior_solve(const interior_t *in, double *b, size_t nrhs) {
+  const lapack_int ni = (lapack_int)in->ni;
+  if (in->banded)
+    LAPACKE_dgbtrs(LAPACK_COL_MAJOR, 'N', ni, (lapack_int)in->kd, (lapack_int)in->kd, (lapack_int)nrhs,
+                   in->lu, (lapack_int)(3 * in->kd + 1), in->ipiv, b, ni);
+  else
+    LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', ni, (lapack_int)nrhs, in->lu, ni, in->ipiv, b, ni);
+}
+
 /* M_ii inner product of two interior vectors. */
-static double m_dot(const interior_t *in, size_t ni, const double *a, const double *b, double *work) {
-  cblas_dgemv(CblasColMajor, CblasNoTrans, (int)ni, (int)ni, 1.0, in->Mii, (int)ni, b, 1, 0.0, work, 1);
-  return cblas_ddot((int)ni, a, 1, work, 1);
+static double m_dot(const interior_t *in, const double *a, const double *b, double *work) {
+  interior_mass(in, b, work);
+  return cblas_ddot((int)in->ni, a, 1, work, 1);
 }
 
 /* Interior basis Psi = [first k modes, static responses to the interior part of the constant loads]:
@@ -187,15 +443,14 @@ static size_t interior_basis(const gr_model_t *m, const partition_t *p, const in
       s[i] = loads[l][p->inr[i]];
     if (cblas_dnrm2((int)ni, s, 1) == 0.0)
       continue;
-    LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', (lapack_int)ni, 1, in->lu, (lapack_int)ni, in->ipiv, s,
-                   (lapack_int)ni);
-    const double norm0 = sqrt(m_dot(in, ni, s, s, work));
+    interior_solve(in, s, 1);
+    const double norm0 = sqrt(m_dot(in, s, s, work));
     for (int pass = 0; pass < 2; ++pass)
       for (size_t c = 0; c < cols; ++c) {
-        const double a = m_dot(in, ni, psi + ni * c, s, work);
+        const double a = m_dot(in, psi + ni * c, s, work);
         cblas_daxpy((int)ni, -a, psi + ni * c, 1, s, 1);
       }
-    const double norm = sqrt(m_dot(in, ni, s, s, work));
+    const double norm = sqrt(m_dot(in, s, s, work));
     if (!(norm > 1e-9 * norm0))
       continue;
     cblas_dscal((int)ni, 1.0 / norm, s, 1);
@@ -212,6 +467,24 @@ static void project_matrix(const double *X, const double *T, size_t n, size_t nr
               0.0, Xr, (int)nr);
 }
 
+/* The same with X in compressed columns: W = X T by columns of X (nnz(X) nr), then T^T W. */
+static void project_sparse(const csc_t *X, const double *T, size_t n, size_t nr, double *W, double *Xr) {
+  memset(W, 0, n * nr * sizeof *W);
+  for (size_t c = 0; c < nr; ++c) {
+    const double *t = T + n * c;
+    double *w = W + n * c;
+    for (size_t j = 0; j < n; ++j) {
+      const double tj = t[j];
+      if (tj == 0.0)
+        continue;
+      for (size_t k = X->colp[j]; k < X->colp[j + 1]; ++k)
+        w[X->row[k]] += X->val[k] * tj;
+    }
+  }
+  cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, (int)nr, (int)nr, (int)n, 1.0, T, (int)n, W, (int)n,
+              0.0, Xr, (int)nr);
+}
+
 void gr_reduced_free(gr_reduced_t *r) {
   if (!r)
     return;
@@ -219,9 +492,10 @@ void gr_reduced_free(gr_reduced_t *r) {
   GR_FREE_ALL(r->boundary, r->reduced_index, r->T, r->P, r);
 }
 
-/* Fills T, P, the projected matrices and the remapped force elements for k fixed-interface modes. */
+/* Fills T, P, the projected matrices and the remapped force elements for k fixed-interface modes.
+ * sparse: the full model's six matrices in compressed columns (banded path), or NULL. */
 static gr_status assemble_reduced(const gr_model_t *m, const partition_t *p, const interior_t *in, size_t k,
-                                  gr_reduced_t **out, gr_error_t *err) {
+                                  const csc_t *sparse, gr_reduced_t **out, gr_error_t *err) {
   const size_t n = p->n, nb = p->nb, ni = p->ni;
   double *psi = malloc(ni * (k + 2) * sizeof(double)), *work = malloc((ni + 1) * sizeof(double));
   gr_reduced_t *r = calloc(1, sizeof *r);
@@ -274,9 +548,14 @@ static gr_status assemble_reduced(const gr_model_t *m, const partition_t *p, con
       r->T[p->inr[i] + n * (nb + j)] = psi[i + ni * j];
   /* P: q_b = x_b, eta = Psi^T M_ii (x_i - Phi_ib x_b); exact on the span of T because Psi is
    * M_ii-orthonormal. */
-  if (n_psi)
+  if (n_psi && !in->banded)
     cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, (int)n_psi, (int)ni, (int)ni, 1.0, psi, (int)ni,
                 in->Mii, (int)ni, 0.0, MP, (int)n_psi);
+  for (size_t j = 0; j < n_psi && in->banded; ++j) { /* (M_ii psi_j)^T, M_ii symmetric */
+    interior_mass(in, psi + ni * j, work);
+    for (size_t i = 0; i < ni; ++i)
+      MP[j + n_psi * i] = work[i];
+  }
   for (size_t c = 0; c < nb; ++c)
     r->P[c + nr * p->bnd[c]] = 1.0;
   for (size_t i = 0; i < ni; ++i)
@@ -287,7 +566,10 @@ static gr_status assemble_reduced(const gr_model_t *m, const partition_t *p, con
       r->P[nb + j + nr * p->bnd[c]] = -cblas_ddot((int)ni, MP + j, (int)n_psi, in->phi_ib + ni * c, 1);
   const double *full[6] = {m->M, m->K, m->C, m->G, m->K_struct, m->C_struct};
   for (int i = 0; i < 6; ++i)
-    project_matrix(full[i], r->T, n, nr, W, *mats[i]);
+    if (sparse)
+      project_sparse(&sparse[i], r->T, n, nr, W, *mats[i]);
+    else
+      project_matrix(full[i], r->T, n, nr, W, *mats[i]);
   if (m->f_gravity)
     cblas_dgemv(CblasColMajor, CblasTrans, (int)n, (int)nr, 1.0, r->T, (int)n, m->f_gravity, 1, 0.0,
                 rm->f_gravity, 1);
@@ -428,12 +710,13 @@ gr_status gr_model_reduce(const gr_model_t *model, const gr_reduce_options_t *op
   if (st != GR_OK)
     return st;
   interior_t in;
+  csc_t sparse[6] = {0};
   double *f_full = NULL;
   if (p.ni == 0) {
     partition_free(&p);
     return gr_error_add(err, GR_E_INPUT, "reduce: every DOF is a boundary DOF; nothing to reduce");
   }
-  if ((st = interior_build(model, &p, &in, err)) != GR_OK) {
+  if ((st = interior_build(model, &p, opt->dense, &in, err)) != GR_OK) {
     partition_free(&p);
     return st;
   }
@@ -461,12 +744,24 @@ gr_status gr_model_reduce(const gr_model_t *model, const gr_reduce_options_t *op
   size_t k = (size_t)opt->modes;
   if (opt->modes == 0) {
     k = 0;
-    while (k < p.ni && sqrt(fmax(in.w2[k], 0)) / (2 * GR_PI) <= f_limit)
-      ++k;
+    for (; k < p.ni; ++k) {
+      if ((st = interior_ensure_modes(&in, k + 1, err)) != GR_OK)
+        goto done;
+      if (sqrt(fmax(in.w2[k], 0)) / (2 * GR_PI) > f_limit)
+        break;
+    }
+  }
+  if (in.banded) {
+    const double *full[6] = {model->M, model->K, model->C, model->G, model->K_struct, model->C_struct};
+    for (int i = 0; i < 6; ++i)
+      if ((st = csc_build(full[i], p.n, &sparse[i], err)) != GR_OK)
+        goto done;
   }
   for (;;) {
     gr_reduced_t *r = NULL;
-    if ((st = assemble_reduced(model, &p, &in, k, &r, err)) != GR_OK)
+    if ((st = interior_ensure_modes(&in, k, err)) != GR_OK)
+      goto done;
+    if ((st = assemble_reduced(model, &p, &in, k, in.banded ? sparse : NULL, &r, err)) != GR_OK)
       goto done;
     if ((st = check_reduced(r, f_full, n_f_full, opt->speed, f_limit, err)) != GR_OK) {
       gr_reduced_free(r);
@@ -476,6 +771,7 @@ gr_status gr_model_reduce(const gr_model_t *model, const gr_reduce_options_t *op
     r->f_limit = f_limit;
     r->tolerance = tol;
     r->auto_modes = opt->modes == 0;
+    r->banded = in.banded;
     if (r->max_error <= tol) {
       *out = r;
       goto done;
@@ -494,6 +790,8 @@ gr_status gr_model_reduce(const gr_model_t *model, const gr_reduce_options_t *op
     ++k;
   }
 done:
+  for (int i = 0; i < 6; ++i)
+    csc_free(&sparse[i]);
   free(f_full);
   interior_free(&in);
   partition_free(&p);
