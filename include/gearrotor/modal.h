@@ -56,6 +56,12 @@ typedef struct {
   /* Every mode up to this frequency (Hz) is in the set: INFINITY when every mode was computed (the
    * dense path); on the sparse path, where the Arnoldi set was found complete (see gr_modal_solve). */
   double complete_hz;
+  /* 0 when the modes were solved for directly (dense or sparse path). A large model's Campbell
+   * diagram solves its speeds on a projection (its lowest undamped modes to 3 times the reach and
+   * their static corrections): then the largest estimated relative error of the eigenvalues, from a
+   * refinement check (the same solve on a basis of two thirds the reach), at most 1e-6; a speed whose
+   * estimate is larger is solved directly. */
+  double error_bound;
   double complex *shapes; /* n_dof x n_modes column-major; each column scaled so its largest entry is 1 */
 } gr_modes_t;
 
@@ -155,6 +161,8 @@ typedef struct {
   gr_excitation_t *excitations; /* the lines the critical speeds are taken from */
   size_t n_critical;
   gr_critical_t *critical; /* ascending speed */
+  size_t basis_size;       /* vectors of the projection the speeds were solved on (0: none, a small model) */
+  double error_bound;      /* the largest gr_modes_t.error_bound over the speeds */
 } gr_campbell_t;
 
 /* Campbell diagram: modes at each speed (ascending), tracked between speeds by MAC, and the

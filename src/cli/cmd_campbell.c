@@ -210,6 +210,10 @@ int gr_cli_campbell(int argc, char **argv) {
     json_object_set_new(root, "tracks_requested", json_integer(a.count));
     json_object_set_new(root, "f_need_hz", json_real(f_need));
     json_object_set_new(root, "covered", json_boolean(cover.covered));
+    json_object_set_new(root, "complete_hz",
+                        isfinite(cover.complete_hz) ? json_real(cover.complete_hz) : json_null());
+    json_object_set_new(root, "projection_basis", json_integer((json_int_t)c.basis_size));
+    json_object_set_new(root, "frequency_error_bound", json_real(c.error_bound));
     json_dumpf(root, stdout, JSON_INDENT(2) | JSON_REAL_PRECISION(10));
     fputc('\n', stdout);
     json_decref(root);
@@ -220,6 +224,10 @@ int gr_cli_campbell(int argc, char **argv) {
     printf("(at least %ld; every mode below %.0f Hz, the highest excitation line at %.0f rpm%s)\n", a.count,
            f_need, c.speeds[c.n_speeds - 1] * GR_RPM_PER_RAD_S,
            cover.covered ? "" : ", NOT reached: modes may be missing");
+    if (c.basis_size > 0)
+      printf("(a large model: every speed solved on a projection onto %zu vectors, frequencies within "
+             "%.1e of the full model's by a refinement check)\n",
+             c.basis_size, fmax(c.error_bound, 1e-16));
     printf("Modes numbered by frequency at %.0f rpm.\n", at * GR_RPM_PER_RAD_S);
     printf("%5s %14s %14s  %-9s %-9s\n", "mode", "f at start Hz", "f at end Hz", "whirl", "kind");
     for (size_t t = 0; t < c.n_tracks; ++t) {

@@ -538,6 +538,17 @@ gr_status gr_campbell(const gr_model_t *model, const double *speeds, size_t n_sp
     if (gr__modal_ctx_share(&workers[n_ready].ctx, &workers[0].ctx, NULL) != GR_OK)
       break;
   n_workers = n_ready; /* fewer workers if memory is short: not an error, the results do not change */
+  /* A large model: every speed on one projection onto its undamped modes (src/modal/projected.c). */
+  gr__projection_t proj = {0};
+  if (workers[0].ctx.sp) {
+    if ((st = gr__projection_build(&workers[0].ctx, n_tracks, 0.0, &proj, err)) != GR_OK) {
+      for (size_t w = n_workers; w-- > 0;)
+        gr__modal_ctx_free(&workers[w].ctx);
+      return st;
+    }
+    for (size_t w = 0; w < n_workers; w++)
+      workers[w].ctx.proj = &proj;
+  }
 
   size_t n = workers[0].ctx.n, n_rb = workers[0].ctx.n_rb;
   gr_modes_t *results = gr_calloc(GR_CAMPBELL_CHUNK, sizeof *results, err);
@@ -565,6 +576,7 @@ gr_status gr_campbell(const gr_model_t *model, const double *speeds, size_t n_sp
     goto done;
   }
   memcpy(out->speeds, speeds, n_speeds * sizeof *speeds);
+  out->basis_size = proj.fine.m;
   double *f_prev2 = f_prev + n_tracks, *w_prev = f_prev + 2 * n_tracks, *w_prev2 = f_prev + 3 * n_tracks;
   for (size_t t = 0; t < n_tracks; t++)
     w_prev[t] = w_prev2[t] = NAN;
@@ -624,8 +636,10 @@ gr_status gr_campbell(const gr_model_t *model, const double *speeds, size_t n_sp
         w_prev[t] = speeds[s];
       }
     }
-    for (size_t s = start; s < end; s++)
+    for (size_t s = start; s < end; s++) {
+      out->error_bound = fmax(out->error_bound, results[s - start].error_bound);
       gr_modes_free(&results[s - start]);
+    }
   }
   if (st == GR_OK) {
     gr_excitation_t own[GR_MAX_EXCITATIONS];
@@ -649,6 +663,7 @@ done:
   GR_FREE_ALL(results, status, errors, ref, f_prev, f_pred, q, pairs, taken, assigned);
   for (size_t w = n_workers; w-- > 0;)
     gr__modal_ctx_free(&workers[w].ctx);
+  gr__projection_free(&proj);
   if (st != GR_OK)
     gr_campbell_free(out);
   return st;
@@ -702,7 +717,7 @@ gr_status gr_campbell_number(gr_campbell_t *c, const gr_modes_t *modes, gr_error
 static gr_status count_below(const gr_model_t *model, double speed, double f, size_t *below, size_t *total,
                              double *complete_hz, gr_error_t *err) {
   gr_modes_t modes;
-  gr_status st = gr_modal_solve_lowest(model, speed, 1, f, &modes, err);
+  gr_status st = gr__modal_solve_as(model, speed, 1, f, GR__MODAL_PROJECTED, &modes, err);
   if (st != GR_OK)
     return st;
   *below = *total = 0;
@@ -777,7 +792,10 @@ gr_status gr_campbell_cover(const gr_model_t *model, const double *speeds, size_
     cover->tracked = out->n_tracks;
     cover->f_top_hz = top_min;
     cover->covered = (top_min >= f_need_hz && ends) || out->n_tracks >= flexible;
-    if (cover->covered || (top_min >= f_reach && ends) || round + 1 == GR_COVER_ROUNDS)
+    /* Fewer tracks than asked for: the solver vouches for no more modes (the rest lie beyond where
+     * its set is complete), so a larger request would find the same. */
+    const bool exhausted = out->n_tracks < n;
+    if (cover->covered || (top_min >= f_reach && ends) || exhausted || round + 1 == GR_COVER_ROUNDS)
       return GR_OK;
     gr_campbell_free(out);
     n = n + n / 2 + 1;

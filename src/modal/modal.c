@@ -15,6 +15,7 @@
  */
 #include "modal_internal.h"
 
+#include <cblas.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -92,7 +93,8 @@ void gr__modal_ctx_free(gr__modal_ctx_t *ctx) {
   }
   gr__sparse_work_free(&ctx->spw);
   GR_FREE_ALL(ctx->A, ctx->H, ctx->T, ctx->vr, ctx->wr, ctx->wi, ctx->wr_copy, ctx->scale, ctx->tau,
-              ctx->work, ctx->select, ctx->ifail, ctx->order, ctx->mphi);
+              ctx->work, ctx->select, ctx->ifail, ctx->order, ctx->mphi, ctx->pA, ctx->pvr, ctx->pwr,
+              ctx->pwi);
   memset(ctx, 0, sizeof *ctx);
 }
 
@@ -912,6 +914,123 @@ static gr_status sparse_eigen(gr__modal_ctx_t *ctx, double speed, size_t want, d
   }
 }
 
+/* The projected path's candidates (ctx->proj): the 2m state problem of the projection by dgeev, then
+ * the same selection as sparse_eigen within the projection's reach, each kept vector expanded to the
+ * model's DOF in ctx->vr. *worst: the largest estimated relative eigenvalue error among those kept
+ * (a first-order estimate from each pair's residual on the full model would not do: a Ritz pair's
+ * residual lies outside the basis, and its eigenvalue error is of second order in it). */
+static gr_status projected_eigen(gr__modal_ctx_t *ctx, double speed, size_t want, double wn_need,
+                                 cand_t *cand, size_t *first, size_t *count, double *complete_wn,
+                                 double *worst, gr_error_t *err) {
+  const gr__projection_t *p = ctx->proj;
+  const gr__projected_set_t *f = &p->fine, *chk = &p->check;
+  const size_t m = f->m, d = 2 * m, n = ctx->n, ns = ctx->ns;
+  /* one square array serves both solves (the check's eigenvalues behind its matrix) */
+  const size_t side = d > 2 * chk->m + 2 ? d : 2 * chk->m + 2;
+  if (ctx->p_dim != side) {
+    GR_FREE_ALL(ctx->pA, ctx->pvr, ctx->pwr, ctx->pwi);
+    ctx->p_dim = 0;
+    ctx->pA = gr_calloc(side * side, sizeof(double), err);
+    ctx->pvr = gr_calloc(d * d, sizeof(double), err);
+    ctx->pwr = gr_calloc(d, sizeof(double), err);
+    ctx->pwi = gr_calloc(d, sizeof(double), err);
+    if (!ctx->pA || !ctx->pvr || !ctx->pwr || !ctx->pwi)
+      return GR_E_NOMEM;
+    ctx->p_dim = side;
+  }
+  double *A = ctx->pA, *vr = ctx->pvr, *wr = ctx->pwr, *wi = ctx->pwi;
+  memset(A, 0, d * d * sizeof *A);
+  for (size_t j = 0; j < m; j++) {
+    A[j + d * (m + j)] = 1.0;
+    for (size_t i = 0; i < m; i++) {
+      A[m + i + d * j] = -f->K[i + m * j];
+      A[m + i + d * (m + j)] = -(f->C[i + m * j] + speed * f->G[i + m * j]);
+    }
+  }
+  lapack_int info = LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'V', (lapack_int)d, A, (lapack_int)d, wr, wi, NULL,
+                                  1, vr, (lapack_int)d);
+  if (info != 0)
+    return gr_error_add(err, GR_E_NUMERIC,
+                        "modal: the projected eigenproblem at %.6g rpm did not converge (dgeev info %d)",
+                        rpm(speed), (int)info);
+  size_t n_cand = 0;
+  for (size_t j = 0; j < d; j++) {
+    if (wi[j] < 0.0)
+      continue;
+    cand_t *c = &cand[n_cand++];
+    c->lambda = CMPLX(wr[j], wi[j]);
+    c->wn = cabs(c->lambda);
+    c->j = j;
+    c->col = j;
+    c->complex_ = wi[j] > 0.0;
+    c->n_states = c->complex_ ? 2 : 1;
+  }
+  qsort(cand, n_cand, sizeof *cand, cmp_cand);
+  size_t removed = 0, k0 = 0;
+  while (removed < 2 * ctx->n_rb && k0 < n_cand)
+    removed += cand[k0++].n_states;
+  double complete = p->w_reach;
+  for (size_t k = k0; k < n_cand; k++)
+    if (cand[k].wn > 0.0 && -creal(cand[k].lambda) >= GR_SPARSE_OVERDAMPED_ZETA * cand[k].wn) {
+      complete = fmin(complete, cand[k].wn);
+      break;
+    }
+  size_t m_ok = k0;
+  while (m_ok < n_cand && cand[m_ok].wn < complete)
+    m_ok++;
+  size_t k1 = k0 + want < m_ok ? k0 + want : m_ok;
+  const double wn_limit = fmax(k1 > k0 ? GR_WN_RATIO * cand[k1 - 1].wn : 0.0, wn_need);
+  while (k1 < m_ok && (k1 - k0 < want + GR_EXTRA_MODES || cand[k1].wn <= wn_limit))
+    k1++;
+  /* The refinement check: the same problem on the basis cut to GR_PROJECTION_CHECK of its reach,
+   * eigenvalues only. A kept eigenvalue's error
+   * is taken as its distance to the nearest of those, an overestimate where the error falls with the
+   * basis's reach, as a Ritz value's does once the basis holds the mode. */
+  const size_t mc = chk->m, dc = 2 * mc;
+  memset(A, 0, dc * dc * sizeof *A);
+  for (size_t j = 0; j < mc; j++) {
+    A[j + dc * (mc + j)] = 1.0;
+    for (size_t i = 0; i < mc; i++) {
+      A[mc + i + dc * j] = -chk->K[i + mc * j];
+      A[mc + i + dc * (mc + j)] = -(chk->C[i + mc * j] + speed * chk->G[i + mc * j]);
+    }
+  }
+  double *cr = A + dc * dc, *ci = cr + dc;
+  info =
+      LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'N', (lapack_int)dc, A, (lapack_int)dc, cr, ci, NULL, 1, NULL, 1);
+  if (info != 0)
+    return gr_error_add(err, GR_E_NUMERIC,
+                        "modal: the projected eigenproblem at %.6g rpm did not converge (dgeev info %d)",
+                        rpm(speed), (int)info);
+  *worst = 0.0;
+  for (size_t k = k0; k < k1; k++) {
+    double e = INFINITY;
+    for (size_t j = 0; j < dc; j++)
+      e = fmin(e, cabs(CMPLX(cr[j], ci[j]) - cand[k].lambda) / cand[k].wn);
+    if (!(e <= *worst))
+      *worst = e;
+  }
+  gr_status st = sparse_vectors(ctx, 2 * (k1 - k0) + 1, err);
+  if (st != GR_OK)
+    return st;
+  size_t cols = 0;
+  for (size_t k = k0; k < k1; k++) {
+    cand_t *c = &cand[k];
+    double *re = ctx->vr + cols * ns, *im = c->complex_ ? re + ns : NULL;
+    cblas_dgemv(CblasColMajor, CblasNoTrans, (int)n, (int)m, 1.0, p->basis, (int)n, vr + d * c->col, 1, 0.0,
+                re, 1);
+    if (im)
+      cblas_dgemv(CblasColMajor, CblasNoTrans, (int)n, (int)m, 1.0, p->basis, (int)n, vr + d * (c->col + 1),
+                  1, 0.0, im, 1);
+    c->col = cols;
+    cols += c->n_states;
+  }
+  *first = k0;
+  *count = k1 - k0;
+  *complete_wn = complete;
+  return GR_OK;
+}
+
 /* Largest normwise backward error of the computed pairs as roots of the quadratic problem
  *   (lambda^2 + lambda (M^-1 C + W M^-1 G) + M^-1 K) phi = 0,
  *   eta = ||residual|| / ((|lambda|^2 + |lambda| ||M^-1 C + W M^-1 G|| + ||M^-1 K||) ||phi||)
@@ -970,8 +1089,18 @@ gr_status gr__modal_ctx_solve(gr__modal_ctx_t *ctx, double speed, size_t n_low, 
    * arithmetic, not against the model). */
   static const char balance[2] = {'B', 'P'};
   bool verified = false;
-  double complete_wn = INFINITY;
-  if (ctx->sp) {
+  double complete_wn = INFINITY, error_bound = 0.0;
+  if (ctx->proj) {
+    const size_t want = n_low ? n_low : (f_max_hz > 0.0 ? 1 : GR_MODAL_SPARSE_DEFAULT_COUNT);
+    double worst = INFINITY;
+    st = projected_eigen(ctx, speed, want, GR_TWO_PI * fmax(f_max_hz, 0.0), cand, &first, &count,
+                         &complete_wn, &worst, err);
+    /* Not accurate enough at this speed (a mode the basis does not hold well): the sparse path's. */
+    verified = st == GR_OK && worst <= GR_PROJECTION_ERROR_MAX;
+    if (verified)
+      error_bound = worst;
+  }
+  if (ctx->sp && !verified && st == GR_OK) {
     const size_t want = n_low ? n_low : (f_max_hz > 0.0 ? 1 : GR_MODAL_SPARSE_DEFAULT_COUNT);
     st = sparse_eigen(ctx, speed, want, GR_TWO_PI * fmax(f_max_hz, 0.0), cand, &first, &count, &complete_wn,
                       err);
@@ -999,6 +1128,7 @@ gr_status gr__modal_ctx_solve(gr__modal_ctx_t *ctx, double speed, size_t n_low, 
   out->speed = speed;
   out->n_dof = n;
   out->complete_hz = complete_wn / GR_TWO_PI;
+  out->error_bound = error_bound;
   out->n_modes = n_modes;
   out->modes = gr_calloc(n_modes, sizeof *out->modes, err);
   out->shapes = gr_calloc(n * n_modes, sizeof *out->shapes, err);
@@ -1072,12 +1202,19 @@ gr_status gr__modal_solve_as(const gr_model_t *model, double speed, size_t n_low
     return gr_error_add(err, GR_E_INPUT, "modal: no output given");
   memset(out, 0, sizeof *out);
   gr__modal_ctx_t ctx;
-  gr_status st = gr__modal_ctx_init_as(&ctx, model, path, err);
+  gr_status st = gr__modal_ctx_init_as(&ctx, model, path == GR__MODAL_PROJECTED ? GR__MODAL_AUTO : path, err);
   if (st != GR_OK)
     return st;
+  gr__projection_t proj = {0};
+  if (path == GR__MODAL_PROJECTED && ctx.sp) {
+    st = gr__projection_build(&ctx, n_low, GR_TWO_PI * fmax(f_max_hz, 0.0), &proj, err);
+    ctx.proj = &proj;
+  }
   /* The dense path computes every mode anyway (n_low 0): small models keep them all. */
-  st = gr__modal_ctx_solve(&ctx, speed, ctx.sp ? n_low : 0, f_max_hz, out, err);
+  if (st == GR_OK)
+    st = gr__modal_ctx_solve(&ctx, speed, ctx.sp ? n_low : 0, f_max_hz, out, err);
   gr__modal_ctx_free(&ctx);
+  gr__projection_free(&proj);
   return st;
 }
 

@@ -53,6 +53,18 @@ void gr__sparse_work_free(gr__sparse_work_t *w);
 /* w_first: the lowest flexible undamped frequency seen (rad/s; 0 if none). */
 gr_status gr__sparse_rigid(gr__modal_sparse_t *sp, gr__sparse_work_t *w, size_t max_rigid, double rel_tol,
                            size_t *n_rb, double **basis, double *w_first, gr_error_t *err);
+/* Undamped modes K phi = w^2 M phi from the lowest: at least min_count, and every one up to ratio
+ * times the larger of w_need (rad/s) and the min_count-th (at most max_count in all). Rigid-body modes
+ * come first; *vectors (n x *count, M-orthonormal) and *w2 (ascending) are the caller's to free. */
+gr_status gr__sparse_undamped(gr__modal_sparse_t *sp, gr__sparse_work_t *w, size_t min_count, double ratio,
+                              double w_need, size_t max_count, size_t *count, double **vectors, double **w2,
+                              gr_error_t *err);
+/* b (n x k) := (K - s M)^-1 b at the small negative shift of the undamped search (the static response,
+ * regular though K has rigid-body modes). */
+gr_status gr__sparse_static(gr__modal_sparse_t *sp, gr__sparse_work_t *w, double *b, size_t k,
+                            gr_error_t *err);
+/* y = sum_m coef[m] X_m x over K, C, G, M (coef in that order). */
+void gr__sparse_matvec(const gr__modal_sparse_t *sp, const double coef[4], const double *x, double *y);
 /* The nev state eigenvalues nearest the real shift (rad/s, < 0) at one driver speed. */
 gr_status gr__sparse_state_eigs(const gr__modal_sparse_t *sp, gr__sparse_work_t *w, double speed,
                                 double shift, size_t nev, gr__sparse_result_t *res, gr_error_t *err);
@@ -61,9 +73,44 @@ double gr__sparse_backward_error(const gr__modal_sparse_t *sp, gr__sparse_work_t
                                  double complex lambda, const double *re, const double *im);
 void gr__sparse_mass_times(const gr__modal_sparse_t *sp, const double complex *x, double complex *y);
 
+/* A model's matrices on an M-orthonormal basis of m vectors (the projected mass is the identity):
+ * the rigid-body subspace, undamped modes (m_modes with it), then static corrections. */
+typedef struct {
+  size_t m, m_modes;
+  double *K, *C, *G; /* m x m: basis^T X basis */
+} gr__projected_set_t;
+
+/* A large model projected onto its lowest undamped modes (src/modal/projected.c): what the many
+ * speeds of a Campbell diagram solve instead of the full state problem. */
+typedef struct {
+  size_t n, n_rb;            /* the model's DOF; rigid-body modes, first in the basis */
+  gr__projected_set_t fine;  /* the projection solved */
+  double *basis;             /* n x fine.m, its basis: what eigenvectors expand with */
+  gr__projected_set_t check; /* the same on the undamped modes to GR_PROJECTION_CHECK of the top */
+  double w_top;              /* highest undamped frequency in the basis, rad/s */
+  double w_reach;            /* modes are reported up to here: w_top / GR_PROJECTION_RATIO */
+} gr__projection_t;
+
+/* The basis reaches this multiple of the highest frequency wanted. */
+#define GR_PROJECTION_RATIO 4.0
+/* The refinement check solves again on the basis cut to this share of its top frequency. */
+#define GR_PROJECTION_CHECK (2.0 / 3.0)
+/* Undamped modes beyond the count asked for, so pairs at its top are whole. */
+#define GR_PROJECTION_SPARE 8
+/* A basis larger than this makes each speed's dense solve (2m)^3 too dear to gain on the sparse path. */
+#define GR_PROJECTION_MAX_MODES 600
+/* A projected pair is kept when its estimated relative eigenvalue error is at most this; a speed with
+ * one beyond is solved by the sparse path. Far below any grid step or model accuracy. */
+#define GR_PROJECTION_ERROR_MAX 1e-6
+
 typedef struct {
   const gr_model_t *model;
   bool shared;
+  /* When set (a Campbell diagram of a large model), speeds are solved on this projection; not owned.
+   * The p* arrays are this context's workspace for it. */
+  const gr__projection_t *proj;
+  double *pA, *pvr, *pwr, *pwi;
+  size_t p_dim;
   /* The sparse path: sp (owned unless shared) and this context's own LU and ARPACK arrays; vr then
    * holds the vectors found, ns rows by vr_cols. */
   gr__modal_sparse_t *sp;
@@ -101,7 +148,9 @@ typedef struct {
 
 gr_status gr__modal_ctx_init(gr__modal_ctx_t *ctx, const gr_model_t *model, gr_error_t *err);
 /* The path by size (AUTO), or forced: the tests compare both on one model. */
-typedef enum { GR__MODAL_AUTO, GR__MODAL_DENSE, GR__MODAL_SPARSE } gr__modal_path;
+/* PROJECTED: a large model's modes from its projection (built for this one solve, gr__projection_build),
+ * a small one's by the dense path: the many-speed solves of a Campbell diagram, one speed at a time. */
+typedef enum { GR__MODAL_AUTO, GR__MODAL_DENSE, GR__MODAL_SPARSE, GR__MODAL_PROJECTED } gr__modal_path;
 gr_status gr__modal_ctx_init_as(gr__modal_ctx_t *ctx, const gr_model_t *model, gr__modal_path path,
                                 gr_error_t *err);
 gr_status gr__modal_solve_as(const gr_model_t *model, double speed, size_t n_low, double f_max_hz,
@@ -119,6 +168,11 @@ gr_status gr__modal_ctx_solve(gr__modal_ctx_t *ctx, double speed, size_t n_low, 
 /* Modes asked of a large model without a count or frequency. */
 #define GR_MODAL_SPARSE_DEFAULT_COUNT 30
 
+/* The projection of ctx's model (sparse path) for modes up to the larger of w_need (rad/s) and the
+ * n_low-th flexible undamped one, GR_PROJECTION_RATIO beyond. Free with gr__projection_free. */
+gr_status gr__projection_build(gr__modal_ctx_t *ctx, size_t n_low, double w_need, gr__projection_t *p,
+                               gr_error_t *err);
+void gr__projection_free(gr__projection_t *p);
 /* Fills a non-rigid mode's numbers, energy shares, kind and whirl from its eigenvalue and shape;
  * normalises phi (largest entry 1). Uses ctx's scratch: one thread per context. */
 void gr__modal_describe(gr__modal_ctx_t *ctx, double complex *phi, double complex lambda, gr_mode_t *m);

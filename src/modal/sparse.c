@@ -51,6 +51,9 @@
 #define GR_SPARSE_MAX_RESTARTS 4
 /* Eigenvalues requested beyond those needed, so pairs at the edge of the set complete. */
 #define GR_SPARSE_NEV_MARGIN 8
+/* The undamped modes a projection is built on need not be sharp: the projected problem is verified
+ * mode by mode. */
+#define GR_SPARSE_UNDAMPED_TOL 1e-10
 /* Rigid-body modes a shaft can have (6 DOF per node) plus room to see the first flexible one. */
 #define GR_SPARSE_RIGID_EXTRA 4
 
@@ -242,25 +245,29 @@ static size_t pick_ncv(size_t nev, size_t dim) {
   return ncv < dim ? ncv : dim;
 }
 
-gr_status gr__sparse_rigid(gr__modal_sparse_t *sp, gr__sparse_work_t *w, size_t max_rigid, double rel_tol,
-                           size_t *n_rb, double **basis, double *w_first, gr_error_t *err) {
-  *n_rb = 0;
-  *basis = NULL;
-  *w_first = 0.0;
-  size_t n = sp->n;
-  /* The largest w^2 sets the relative floor of the dense path; its Rayleigh bound max K_ii / M_ii
-   * (from the unit vectors) is within a small factor of it, and the floor sits decades from both
-   * rounding and real modes (see modal.c). */
+void gr__sparse_matvec(const gr__modal_sparse_t *sp, const double coef[4], const double *x, double *y) {
+  sp_matvec(sp, coef, x, y);
+}
+
+/* The largest K_jj / M_jj: a Rayleigh lower bound of the largest w^2 (unit vectors), within a small
+ * factor of it. */
+static double rayleigh_top(const gr__modal_sparse_t *sp) {
   double wmax = 0.0;
-  for (size_t j = 0; j < n; j++)
+  for (size_t j = 0; j < sp->n; j++)
     for (int q = sp->colptr[j]; q < sp->colptr[j + 1]; q++)
       if ((size_t)sp->rowind[q] == j && sp->val[3][q] > 0.0)
         wmax = fmax(wmax, fabs(sp->val[0][q]) / sp->val[3][q]);
-  const double tol = rel_tol * wmax;
+  return wmax;
+}
+
+/* The nev lowest eigenpairs of K phi = w^2 M phi by shift-invert Lanczos (ARPACK dsaupd, mode 3, M
+ * inner product) at the small negative shift, so K - s M is regular though K has rigid-body modes:
+ * w^2 ascending in w->dr[0 .. *nconv), M-orthonormal vectors in the columns of w->z. */
+static gr_status symmetric_lowest(gr__modal_sparse_t *sp, gr__sparse_work_t *w, size_t nev, double tol,
+                                  a_int *nconv_out, gr_error_t *err) {
+  const size_t n = sp->n;
+  *nconv_out = 0;
   const double shift = -(GR_TWO_PI * GR_SPARSE_SHIFT_HZ) * (GR_TWO_PI * GR_SPARSE_SHIFT_HZ);
-  size_t nev = max_rigid + GR_SPARSE_RIGID_EXTRA;
-  if (nev + 2 >= n)
-    nev = n - 3; /* the caller keeps small models on the dense path; this only guards the index range */
   size_t ncv = pick_ncv(nev, n);
   gr_status st = arpack_arrays(w, n, nev, ncv, err);
   if (st != GR_OK)
@@ -279,8 +286,8 @@ gr_status gr__sparse_rigid(gr__modal_sparse_t *sp, gr__sparse_work_t *w, size_t 
   const a_int lworkl = (a_int)(ncv * ncv + 8 * ncv);
   gr_arpack_lock();
   for (;;) {
-    dsaupd_c(&ido, "G", (a_int)n, "LM", (a_int)nev, GR_SPARSE_RIGID_TOL, w->resid, (a_int)ncv, w->v, (a_int)n,
-             iparam, ipntr, w->workd, w->workl, lworkl, &info);
+    dsaupd_c(&ido, "G", (a_int)n, "LM", (a_int)nev, tol, w->resid, (a_int)ncv, w->v, (a_int)n, iparam, ipntr,
+             w->workd, w->workl, lworkl, &info);
     double *x = w->workd + ipntr[0] - 1, *y = w->workd + ipntr[1] - 1;
     if (ido == -1) {
       sp_matvec(sp, coef_m, x, w->t1);
@@ -296,17 +303,36 @@ gr_status gr__sparse_rigid(gr__modal_sparse_t *sp, gr__sparse_work_t *w, size_t 
   a_int nconv = iparam[4];
   if (info >= 0 && nconv > 0) {
     a_int info2 = 0;
-    dseupd_c(1, "A", w->select, w->dr, w->z, (a_int)n, shift, "G", (a_int)n, "LM", (a_int)nev,
-             GR_SPARSE_RIGID_TOL, w->resid, (a_int)ncv, w->v, (a_int)n, iparam, ipntr, w->workd, w->workl,
-             lworkl, &info2);
+    dseupd_c(1, "A", w->select, w->dr, w->z, (a_int)n, shift, "G", (a_int)n, "LM", (a_int)nev, tol, w->resid,
+             (a_int)ncv, w->v, (a_int)n, iparam, ipntr, w->workd, w->workl, lworkl, &info2);
     if (info2 != 0)
       info = info2;
   }
   gr_arpack_unlock();
   if (info < 0 || nconv < (a_int)nev)
     return gr_error_add(err, GR_E_NUMERIC,
-                        "modal: the rigid-body search (Lanczos) did not converge (ARPACK info %d, %d of %zu)",
+                        "modal: the undamped modes (Lanczos) did not converge (ARPACK info %d, %d of %zu)",
                         (int)info, (int)nconv, nev);
+  *nconv_out = nconv;
+  return GR_OK;
+}
+
+gr_status gr__sparse_rigid(gr__modal_sparse_t *sp, gr__sparse_work_t *w, size_t max_rigid, double rel_tol,
+                           size_t *n_rb, double **basis, double *w_first, gr_error_t *err) {
+  *n_rb = 0;
+  *basis = NULL;
+  *w_first = 0.0;
+  size_t n = sp->n;
+  /* The largest w^2 sets the relative floor of the dense path; the floor sits decades from both
+   * rounding and real modes (see modal.c). */
+  const double tol = rel_tol * rayleigh_top(sp);
+  size_t nev = max_rigid + GR_SPARSE_RIGID_EXTRA;
+  if (nev + 2 >= n)
+    nev = n - 3; /* the caller keeps small models on the dense path; this only guards the index range */
+  a_int nconv = 0;
+  gr_status st = symmetric_lowest(sp, w, nev, GR_SPARSE_RIGID_TOL, &nconv, err);
+  if (st != GR_OK)
+    return st;
   size_t count = 0;
   for (a_int k = 0; k < nconv; k++) {
     count += fabs(w->dr[k]) <= tol;
@@ -331,6 +357,66 @@ gr_status gr__sparse_rigid(gr__modal_sparse_t *sp, gr__sparse_work_t *w, size_t 
   *n_rb = count;
   *basis = b;
   return GR_OK;
+}
+
+gr_status gr__sparse_static(gr__modal_sparse_t *sp, gr__sparse_work_t *w, double *b, size_t k,
+                            gr_error_t *err) {
+  const double shift = -(GR_TWO_PI * GR_SPARSE_SHIFT_HZ) * (GR_TWO_PI * GR_SPARSE_SHIFT_HZ);
+  const double coef_p[4] = {1.0, 0.0, 0.0, -shift};
+  bool singular;
+  gr_status st = factor(sp, w, coef_p, &singular, err);
+  if (st != GR_OK)
+    return st;
+  if (singular)
+    return gr_error_add(err, GR_E_NUMERIC, "modal: K - s M is singular at s = %g (rad/s)^2", shift);
+  for (size_t c = 0; c < k; c++) {
+    memcpy(w->t1, b + sp->n * c, sp->n * sizeof *w->t1);
+    solve(sp, w, b + sp->n * c, w->t1);
+  }
+  return GR_OK;
+}
+
+gr_status gr__sparse_undamped(gr__modal_sparse_t *sp, gr__sparse_work_t *w, size_t min_count, double ratio,
+                              double w_need, size_t max_count, size_t *count, double **vectors, double **w2,
+                              gr_error_t *err) {
+  *count = 0;
+  *vectors = *w2 = NULL;
+  const size_t n = sp->n;
+  if (max_count + 3 > n)
+    max_count = n - 3;
+  size_t nev = min_count + GR_SPARSE_NEV_MARGIN;
+  for (;;) {
+    if (nev > max_count)
+      nev = max_count;
+    a_int nconv = 0;
+    gr_status st = symmetric_lowest(sp, w, nev, GR_SPARSE_UNDAMPED_TOL, &nconv, err);
+    if (st != GR_OK)
+      return st;
+    size_t got = (size_t)nconv;
+    const size_t k_min = min_count < got ? min_count : got;
+    const double w_want = fmax(w_need, k_min > 0 ? sqrt(fmax(w->dr[k_min - 1], 0.0)) : 0.0);
+    const double w_top = sqrt(fmax(w->dr[got - 1], 0.0));
+    if (w_top >= ratio * w_want || nev >= max_count) {
+      /* what a larger step brought beyond the reach asked for only costs the projected solves */
+      while (got > k_min + 1 && sqrt(fmax(w->dr[got - 2], 0.0)) >= ratio * w_want)
+        got--;
+      double *v = gr_calloc(n * got, sizeof *v, err), *e = gr_calloc(got, sizeof *e, err);
+      if (!v || !e) {
+        GR_FREE_ALL(v, e);
+        return GR_E_NOMEM;
+      }
+      memcpy(v, w->z, n * got * sizeof *v);
+      memcpy(e, w->dr, got * sizeof *e);
+      *count = got;
+      *vectors = v;
+      *w2 = e;
+      return GR_OK;
+    }
+    /* The modes are spread about evenly in w at the top of a shaft model's spectrum: grow by the
+     * ratio still missing, at least by half. */
+    size_t grow = (size_t)((double)nev * fmax(0.5, 1.2 * (ratio * w_want / fmax(w_top, 1e-300) - 1.0)));
+    nev += grow > 8 ? grow : 8;
+  }
 }
 
 /* z <- OP z for the state problem: [x; y] = (A - s B)^-1 B [a; b0]. */

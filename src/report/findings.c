@@ -377,7 +377,7 @@ static void critical_speed_findings(const json_t *summary, json_t *out) {
     json_array_append_new(out, json_string(line));
   }
   if (json_is_object(campbell) && str(campbell, "coverage")[0]) {
-    char line[800];
+    char line[1100];
     snprintf(line, sizeof line, "Campbell diagram: %s", str(campbell, "coverage"));
     json_array_append_new(out, json_string(line));
   }

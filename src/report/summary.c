@@ -267,6 +267,13 @@ static void coverage_text(const gr_study_case_t *c, char *buf, size_t len) {
         buf + n, len - (size_t)n,
         ", but the highest tracked mode falls to %.0f Hz: modes between may be missing from the diagram.",
         cv->f_top_hz);
+  const size_t used = strlen(buf);
+  if (m->campbell.basis_size > 0 && used < len)
+    snprintf(buf + used, len - used,
+             " The model is large: its speeds were solved on a projection onto %zu vectors (its undamped "
+             "modes and their static corrections), whose frequencies are within %.1e (relative) of the full "
+             "model's by a refinement check.",
+             m->campbell.basis_size, fmax(m->campbell.error_bound, 1e-16));
 }
 
 static json_t *campbell_json(const ctx_t *x, const gr_study_case_t *c, const char *prefix) {
@@ -295,7 +302,11 @@ static json_t *campbell_json(const ctx_t *x, const gr_study_case_t *c, const cha
   json_object_set_new(o, "f_need_hz", json_real(m->cover.f_need_hz));
   json_object_set_new(o, "f_top_hz", num(m->cover.f_top_hz));
   json_object_set_new(o, "covered", json_boolean(m->cover.covered));
-  char text[800];
+  json_object_set_new(o, "complete_hz", num(m->cover.complete_hz));
+  /* a large model's speeds solved on a projection: its size and the refinement check's bound */
+  json_object_set_new(o, "projection_basis", json_integer((json_int_t)m->campbell.basis_size));
+  json_object_set_new(o, "frequency_error_bound", json_real(m->campbell.error_bound));
+  char text[1000];
   coverage_text(c, text, sizeof text);
   json_object_set_new(o, "coverage", json_string(text));
   json_object_set_new(o, "order_margin_percent", json_real(100 * m->order_margin));

@@ -1,9 +1,11 @@
-/* The sparse path (shift-invert Arnoldi on a sparse LU, src/modal/sparse.c) against the dense one
- * (LAPACK on the whole state matrix) on the seed paper's system meshed finely enough to be large:
- * the same rigid-body count, the same lowest modes (frequency, damping, whirl, kind, shape) at rest,
- * where the lateral pairs are degenerate, and at speed, and no mode missing below the highest one
- * the sparse path returns. The dense path is the reference; its own accuracy is checked against
- * closed forms in test_modal.c. */
+/* The sparse path (shift-invert Arnoldi on a sparse LU, src/modal/sparse.c) and the projected one
+ * (the model on its lowest undamped modes and their static corrections, src/modal/projected.c, what
+ * a Campbell diagram solves) against the dense one (LAPACK on the whole state matrix) on the seed
+ * paper's system meshed finely enough to be large: the same rigid-body count, the same lowest modes
+ * (frequency, damping, whirl, kind, shape) at rest, where the lateral pairs are degenerate, and at
+ * speed, and no mode missing below the highest one returned; and a Campbell diagram whose tracks at
+ * every speed are the dense solver's modes. The dense path is the reference; its own accuracy is
+ * checked against closed forms in test_modal.c. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -27,6 +29,11 @@ enum { N_COMPARE = 24 };
 #define FREQ_TOL 1e-9
 #define ZETA_TOL 1e-9
 #define MAC_MIN  (1.0 - 1e-8)
+/* The projected path promises its eigenvalues to GR_PROJECTION_ERROR_MAX (relative, from its
+ * refinement check); the shapes, a Ritz vector's error of first order in the basis truncation. */
+#define PROJ_FREQ_TOL GR_PROJECTION_ERROR_MAX
+#define PROJ_ZETA_TOL GR_PROJECTION_ERROR_MAX
+#define PROJ_MAC_MIN  (1.0 - 1e-6)
 
 static gr_model_t model;
 static gr_study_t study;
@@ -114,10 +121,18 @@ static double span_share(const gr_modes_t *dense, double f, const double complex
   return vv > 0.0 ? pv / vv : 0.0;
 }
 
-static void compare(double speed, bool shapes) {
+static void compare_path(double speed, bool shapes, gr__modal_path path) {
+  const bool proj = path == GR__MODAL_PROJECTED;
+  const double freq_tol = proj ? PROJ_FREQ_TOL : FREQ_TOL, zeta_tol = proj ? PROJ_ZETA_TOL : ZETA_TOL;
+  const double mac_min = proj ? PROJ_MAC_MIN : MAC_MIN;
   gr_modes_t dense = {0}, sparse = {0};
   solve(speed, 0, 0.0, GR__MODAL_DENSE, &dense);
-  solve(speed, N_COMPARE, 0.0, GR__MODAL_SPARSE, &sparse);
+  solve(speed, N_COMPARE, 0.0, path, &sparse);
+  /* the projection itself answered (a speed it did not hold well would have gone to the sparse path) */
+  if (proj)
+    assert_true(sparse.error_bound > 0.0 && sparse.error_bound <= GR_PROJECTION_ERROR_MAX);
+  else
+    assert_true(sparse.error_bound == 0.0);
   const size_t nr = count_rigid(&dense);
   assert_int_equal(count_rigid(&sparse), nr);
   assert_true(sparse.n_modes >= nr + N_COMPARE);
@@ -126,21 +141,27 @@ static void compare(double speed, bool shapes) {
     const gr_mode_t *s = &sparse.modes[k], *d = &dense.modes[k];
     assert_int_equal(s->number, d->number);
     double rel = fabs(s->f_hz - d->f_hz) / d->f_hz;
-    if (!(rel <= FREQ_TOL))
+    if (!(rel <= freq_tol))
       fail_msg("mode %zu at %.0f rpm: %.12g Hz sparse, %.12g Hz dense (relative %.2g)", s->number,
                speed / RPM, s->f_hz, d->f_hz, rel);
-    assert_true(fabs(s->zeta - d->zeta) <= ZETA_TOL);
+    if (!(fabs(s->zeta - d->zeta) <= zeta_tol))
+      fail_msg("mode %zu at %.0f rpm: damping ratio %.12g, dense %.12g", s->number, speed / RPM, s->zeta,
+               d->zeta);
     assert_int_equal(s->kind, d->kind);
     assert_int_equal(s->whirl, d->whirl);
     if (shapes) {
       double share = span_share(&dense, d->f_hz, sparse.shapes + k * model.n_dof, model.n_dof);
-      if (!(share >= MAC_MIN))
+      if (!(share >= mac_min))
         fail_msg("mode %zu at %.0f rpm: %.12f of the shape in the dense modes' span", s->number, speed / RPM,
                  share);
     }
   }
   gr_modes_free(&dense);
   gr_modes_free(&sparse);
+}
+
+static void compare(double speed, bool shapes) {
+  compare_path(speed, shapes, GR__MODAL_SPARSE);
 }
 
 /* Isotropic bearings make the lateral pairs degenerate at rest: the split into the most forward and
@@ -194,6 +215,68 @@ static void test_frequency_request(void **state) {
   gr_modes_free(&dense);
 }
 
+static void test_projected_at_rest(void **state) {
+  (void)state;
+  compare_path(0.0, false, GR__MODAL_PROJECTED);
+}
+
+static void test_projected_at_speed(void **state) {
+  (void)state;
+  compare_path(6000 * RPM, true, GR__MODAL_PROJECTED);
+}
+
+/* A frequency request on the projection returns every mode up to it, as the dense path has them. */
+static void test_projected_frequency_request(void **state) {
+  (void)state;
+  gr_modes_t dense = {0}, proj = {0};
+  solve(5000 * RPM, 0, 0.0, GR__MODAL_DENSE, &dense);
+  solve(5000 * RPM, 1, 8000.0, GR__MODAL_PROJECTED, &proj);
+  assert_true(proj.complete_hz >= 8000.0);
+  assert_true(proj.error_bound > 0.0 && proj.error_bound <= GR_PROJECTION_ERROR_MAX);
+  assert_int_equal(proj.n_modes - count_rigid(&proj), dense_below(&dense, 8000.0));
+  for (size_t k = count_rigid(&dense); k < proj.n_modes; k++)
+    assert_true(fabs(proj.modes[k].f_hz - dense.modes[k].f_hz) <= PROJ_FREQ_TOL * dense.modes[k].f_hz);
+  gr_modes_free(&proj);
+  gr_modes_free(&dense);
+}
+
+/* A Campbell diagram of the large model (solved on its projection): at every speed each tracked
+ * frequency is one of the dense solver's, and at the first speed the tracks are the lowest modes
+ * (later a mode from above may cross under a rising track: tracks follow shapes, not order). */
+static void test_campbell_tracks_dense_modes(void **state) {
+  (void)state;
+  const double speeds[4] = {0.0, 2000 * RPM, 5000 * RPM, 8000 * RPM};
+  gr_campbell_t c;
+  gr_error_t err;
+  gr_error_init(&err);
+  if (gr_campbell(&model, speeds, 4, 16, NULL, 0, &c, &err) != GR_OK)
+    fail_msg("%s", err.text);
+  assert_int_equal(c.n_tracks, 16);
+  assert_true(c.basis_size > 16 && c.basis_size < model.n_dof / 4);
+  assert_true(c.error_bound > 0.0 && c.error_bound <= GR_PROJECTION_ERROR_MAX);
+  for (size_t s = 0; s < 4; s++) {
+    gr_modes_t dense = {0};
+    solve(speeds[s], 0, 0.0, GR__MODAL_DENSE, &dense);
+    double top = 0.0;
+    for (size_t t = 0; t < c.n_tracks; t++) {
+      const double f = c.f_hz[t * c.n_speeds + s];
+      assert_true(isfinite(f));
+      top = fmax(top, f);
+      double best = INFINITY;
+      for (size_t k = 0; k < dense.n_modes; k++)
+        if (!dense.modes[k].rigid)
+          best = fmin(best, fabs(dense.modes[k].f_hz - f) / f);
+      if (!(best <= PROJ_FREQ_TOL))
+        fail_msg("track %zu at %.0f rpm: %.12g Hz is %.2g from every dense mode", t, speeds[s] / RPM, f,
+                 best);
+    }
+    if (s == 0)
+      assert_int_equal(dense_below(&dense, top * (1.0 + PROJ_FREQ_TOL)), c.n_tracks);
+    gr_modes_free(&dense);
+  }
+  gr_campbell_free(&c);
+}
+
 /* The automatic choice: this model is large enough for the sparse path. */
 static void test_auto_path(void **state) {
   (void)state;
@@ -211,6 +294,10 @@ int main(void) {
       cmocka_unit_test(test_at_speed),
       cmocka_unit_test(test_frequency_request),
       cmocka_unit_test(test_auto_path),
+      cmocka_unit_test(test_projected_at_rest),
+      cmocka_unit_test(test_projected_at_speed),
+      cmocka_unit_test(test_projected_frequency_request),
+      cmocka_unit_test(test_campbell_tracks_dense_modes),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }
