@@ -376,19 +376,29 @@ gr_status gr_simulate(const gr_system_t *sys, const gr_model_t *model, const gr_
     C_split[i] = wm->C[i] - wm->C_struct[i];
   }
 
+  /* The static start lies in the reduced space (its basis carries the static responses to the
+   * boundary and the constant loads), so with a reduced model it is solved there: the full model's
+   * dense solve costs n^3 (4.5 s at 3012 DOF). The final state of an earlier reduced run lies in it
+   * too: projecting it loses nothing. */
+  double *x = out->x_final, *v = out->v_final;
   if (req->x0 && req->v0) {
     memcpy(out->x_final, req->x0, n * sizeof *out->x_final);
     memcpy(out->v_final, req->v0, n * sizeof *out->v_final);
-  } else if ((st = gr_static_start(model, &req->forces, out->x_final, err)) != GR_OK) {
-    gr_error_add(err, st, "simulate at %.1f rpm: no static equilibrium to start from", rpm);
-    goto fail;
+    if (red) {
+      gr_reduced_project(red, out->x_final, q);
+      gr_reduced_project(red, out->v_final, q + nw);
+    }
+  } else {
+    st = red ? gr_static_start(&red->model, &req->forces, q, err)
+             : gr_static_start(model, &req->forces, out->x_final, err);
+    if (st != GR_OK) {
+      gr_error_add(err, st, "simulate at %.1f rpm: no static equilibrium to start from", rpm);
+      goto fail;
+    }
+    if (red)
+      gr_reduced_expand(red, q, out->x_final);
   }
-  /* The static start lies in the reduced space (its basis carries the static responses), and so does
-   * the final state of an earlier reduced run: projecting them loses nothing. */
-  double *x = out->x_final, *v = out->v_final;
   if (red) {
-    gr_reduced_project(red, out->x_final, q);
-    gr_reduced_project(red, out->v_final, q + nw);
     x = q;
     v = q + nw;
   }
