@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # W7: cost against model size. The seed system (examples/seed-baseline.yaml, its solver and the default
 # reduction: auto) meshed from 25 mm to 1.2 mm elements, 156 to 3012 DOF; at each size `check`,
-# `modes --count 20` and one simulated driver revolution at 3000 rpm (no transient), each timed with
-# GNU time.
+# `modes --count 20`, one simulated driver revolution at 3000 rpm (no transient) and a 100-speed
+# Campbell diagram (0-8000 rpm, every mode the excitations reach), each timed with GNU time.
 # The fitted exponent is the least-squares slope of log(wall) against log(DOF) over the sizes.
 # Not a test: it measures. Usage: bench/bench_w7.sh [GEARROTOR]   (default build-bench/gearrotor)
 set -euo pipefail
@@ -28,15 +28,16 @@ export OPENBLAS_NUM_THREADS=1
 } | tee "$result"
 rows="$work/rows"
 : >"$rows"
-for el in 25mm 12mm 6mm 3mm 1.5mm 1.2mm; do
+for el in 25mm 12mm 6mm 3mm 1.5mm 1.34mm 1.2mm; do
   study=examples/seed-baseline.yaml
   mesh=(--set "shafts.driver.element_length=$el" --set "shafts.driven.element_length=$el")
   dof=$("$bin" check "$study" "${mesh[@]}" 2>&1 | sed -n 's/.* nodes, \([0-9]*\) DOF.*/\1/p' | head -1)
-  for work_name in check modes revolution; do
+  for work_name in check modes revolution campbell100; do
     case $work_name in
       check) cmd=("$bin" check "$study" "${mesh[@]}") ;;
       modes) cmd=("$bin" modes "$study" "${mesh[@]}" --count 20) ;;
       revolution) cmd=("$bin" simulate "$study" "${mesh[@]}" --speed 3000 --revs 1 --transient-revs 0) ;;
+      campbell100) cmd=("$bin" campbell "$study" "${mesh[@]}" --from 0 --to 8000) ;;
     esac
     /usr/bin/time -f '%e %U %S %M' -o "$work/t" "${cmd[@]}" >/dev/null 2>"$work/err" ||
       { echo "failed: ${cmd[*]}" >&2; cat "$work/err" >&2; exit 1; }
@@ -50,7 +51,7 @@ done
 {
   echo
   echo "fitted exponent p of wall ~ DOF^p (least squares on logs, all sizes):"
-  for work_name in check modes revolution; do
+  for work_name in check modes revolution campbell100; do
     awk -v w="$work_name" '$1 == w { x = log($2); y = log($3); n++; sx += x; sy += y; sxx += x * x; sxy += x * y }
       END { p = (n * sxy - sx * sy) / (n * sxx - sx * sx); printf "  %-12s %.2f\n", w, p }' "$rows"
   done

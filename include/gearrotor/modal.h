@@ -68,6 +68,9 @@ typedef struct {
 /* Models of at least this many DOF take the sparse path (src/modal/sparse.c) for the lowest modes;
  * below it dense LAPACK on the state matrix is fast (0.3 s at 400 DOF) and gives every mode. */
 #define GR_MODAL_SPARSE_MIN_DOF 400
+/* A Campbell diagram of a model from this many DOF (with shafts) solves its speeds on a projection
+ * (gr_modes_t.error_bound, gr_campbell_t.basis_size). */
+#define GR_CAMPBELL_PROJECTED_MIN_DOF 300
 
 /* Computes the modes at a driver speed (rad/s). A model whose rigid-body test finds more rigid-body
  * modes than its shafts can have (6 each) is GR_E_NUMERIC: its matrices span more decades than the

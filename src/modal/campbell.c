@@ -503,8 +503,8 @@ static void assign(const gr_modes_t *modes, size_t n_rb, const double complex *r
 /* The shared M^-1 [K C G] (3 n^2 doubles) and, per worker, the state matrix with its Hessenberg and
  * Schur forms (3 x 4 n^2) and a full solve's eigenvectors when the partial one falls back (4 n^2). */
 double gr_campbell_bytes(size_t n_dof, size_t n_speeds) {
-  if (n_dof >= GR_MODAL_SPARSE_MIN_DOF)
-    return (double)worker_count(n_speeds) * gr_modal_solve_bytes(n_dof);
+  if (n_dof >= GR_CAMPBELL_PROJECTED_MIN_DOF) /* the projection is small beside a fallback's arrays */
+    return (double)worker_count(n_speeds) * gr__sparse_solve_bytes(n_dof);
   const double n2 = (double)n_dof * (double)n_dof * sizeof(double);
   return (3.0 + 16.0 * (double)worker_count(n_speeds)) * n2;
 }
@@ -531,7 +531,12 @@ gr_status gr_campbell(const gr_model_t *model, const double *speeds, size_t n_sp
   worker_t workers[GR_CAMPBELL_MAX_WORKERS];
   memset(workers, 0, sizeof workers);
   size_t n_ready = 0;
-  gr_status st = gr__modal_ctx_init(&workers[0].ctx, model, err);
+  /* From a few hundred DOF the projection is the cheaper path even where the dense one would do: a
+   * dense Campbell diagram of 324 DOF took 207 s for 100 speeds (the state problem of 648 at every
+   * speed, for each of the cover's rounds). */
+  const bool projected = model->n_shafts > 0 && model->n_dof >= GR_CAMPBELL_PROJECTED_MIN_DOF;
+  gr_status st =
+      gr__modal_ctx_init_as(&workers[0].ctx, model, projected ? GR__MODAL_SPARSE : GR__MODAL_AUTO, err);
   if (st != GR_OK)
     return st;
   for (n_ready = 1; n_ready < n_workers; n_ready++)

@@ -1222,9 +1222,14 @@ gr_status gr__modal_solve_as(const gr_model_t *model, double speed, size_t n_low
  * eigenvectors (4), and the n x n complex shapes returned (2); the Hessenberg and Schur copies of the
  * partial path stay untouched (calloc'd pages are not resident until written). Measured 13.5 over
  * 1000 to 2000 DOF (bench/bench_memory_estimate.sh). */
+double gr__sparse_solve_bytes(size_t n_dof) {
+  /* Arnoldi vectors (2n x ncv, twice) and the pattern and LU */
+  return (double)n_dof * sizeof(double) * (4.0 * (2.0 * GR_SPARSE_NEV_MAX + 1.0) + 200.0);
+}
+
 double gr_modal_solve_bytes(size_t n_dof) {
-  if (n_dof >= GR_MODAL_SPARSE_MIN_DOF) /* Arnoldi vectors (2n x ncv, twice) and the pattern and LU */
-    return (double)n_dof * sizeof(double) * (4.0 * (2.0 * GR_SPARSE_NEV_MAX + 1.0) + 200.0);
+  if (n_dof >= GR_MODAL_SPARSE_MIN_DOF)
+    return gr__sparse_solve_bytes(n_dof);
   const double n2 = (double)n_dof * (double)n_dof * sizeof(double);
   return 13.5 * n2;
 }

@@ -63,6 +63,8 @@ gr_status gr__sparse_undamped(gr__modal_sparse_t *sp, gr__sparse_work_t *w, size
  * regular though K has rigid-body modes). */
 gr_status gr__sparse_static(gr__modal_sparse_t *sp, gr__sparse_work_t *w, double *b, size_t k,
                             gr_error_t *err);
+/* Peak bytes of one sparse-path solve of a model of n_dof DOF. */
+double gr__sparse_solve_bytes(size_t n_dof);
 /* y = sum_m coef[m] X_m x over K, C, G, M (coef in that order). */
 void gr__sparse_matvec(const gr__modal_sparse_t *sp, const double coef[4], const double *x, double *y);
 /* The nev state eigenvalues nearest the real shift (rad/s, < 0) at one driver speed. */
