@@ -552,12 +552,13 @@ gr_status gr_model_size(const gr_system_t *sys, gr_model_size_t *out, gr_error_t
  * path, which the 16 here bounds. From GR_REDUCE_BANDED_MIN_DOF (interior DOF; the boundary adds a few dozen)
  * the interior is banded and the check's frequencies come from the sparse eigensolver, which adds O(n) only:
  * one revolution of the seed system at 3012 DOF (`simulate --revs 1`, the build, its reduction and the
- * response) peaked at 9.6 n^2. */
+ * response) peaked at 6.0 n^2 (439 MB) once its static start was solved on the reduced model, the build
+ * alone at 5.3 n^2; 7.5 keeps the no-reduction build's margin. */
 double gr_model_build_bytes(size_t n_dof, bool reduction) {
   const double n2 = (double)n_dof * (double)n_dof * sizeof(double);
   if (!reduction)
     return 7.0 * n2;
-  return (n_dof >= GR_REDUCE_BANDED_MIN_DOF ? 10.5 : 16.0) * n2;
+  return (n_dof >= GR_REDUCE_BANDED_MIN_DOF ? 7.5 : 16.0) * n2;
 }
 
 double gr_model_bytes(size_t n_dof) {
