@@ -4,7 +4,8 @@
 # Usage: bench/bench_efficiency.sh   (builds nothing: run bench/bench_w2.sh or cmake --build build-bench first)
 cd "$(dirname "$0")/.."
 B=./build-bench/gearrotor
-args="sweep examples/paper-speed-sweep.yaml --param speed --from 2000 --to 8000 --step 10 --transient-revs 200 --revs 100"
+# W2's coarse mesh (100 mm elements, 60 DOF; the example itself runs the fine model since W6).
+args="sweep examples/paper-speed-sweep.yaml --set shafts.driver.element_length=100mm --set shafts.driven.element_length=100mm --set solver.step=5e-6 --param speed --from 2000 --to 8000 --step 10 --transient-revs 200 --revs 100"
 for mode in j1 j2 mpi2; do
   case $mode in
     j1) cmd="$B $args --jobs 1 --out {out}";;

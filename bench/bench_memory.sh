@@ -10,7 +10,8 @@ cd "$(dirname "$0")/.."
 B=./build-bench/gearrotor
 for n in 251 1001; do
   step=$(python3 -c "print(1000 / ($n - 1))")
-  bench/harness.sh memory-$n -- $B sweep examples/paper-speed-sweep.yaml --param speed --from 7000 --to 8000 \
+  # W2's coarse mesh (100 mm elements, 60 DOF; the example itself runs the fine model since W6).
+  bench/harness.sh memory-$n -- $B sweep examples/paper-speed-sweep.yaml --set shafts.driver.element_length=100mm --set shafts.driven.element_length=100mm --set solver.step=5e-6 --param speed --from 7000 --to 8000 \
     --step "$step" --transient-revs 200 --revs 400 --jobs 2 > /tmp/mem-$n.log 2>&1
   grep -E "wall_s|peak_rss" /tmp/mem-$n.log | sed "s/^/$n points: /"
 done

@@ -18,13 +18,14 @@ dirty=$(git status --porcelain --untracked-files=no 2>/dev/null | grep -q . && e
 mkdir -p bench/results
 out=bench/results/$(date -u +%Y%m%d-%H%M%S)-${commit}${dirty}-w1.txt
 tmp=$(mktemp /tmp/gr-w1.XXXXXX)
-run() { # study solver step revs
+run() { # study solver step revs [--set ...]
   local study=$1 solver=$2 step=$3 revs=$4
+  shift 4
   for red in none auto; do
     local stepopt=()
     [ "$step" != - ] && stepopt=(--step "$step")
     if OPENBLAS_NUM_THREADS=1 "./$build/gearrotor" simulate "$study" --speed 3000 --transient-revs 0 \
-      --revs "$revs" --solver "$solver" "${stepopt[@]}" --set solver.reduction=$red --json >"$tmp" 2>/dev/null; then
+      --revs "$revs" --solver "$solver" "${stepopt[@]}" --set solver.reduction=$red "$@" --json >"$tmp" 2>/dev/null; then
       python3 - "$tmp" "$(basename "$study")" "$solver" "$step" "$red" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))
@@ -53,9 +54,11 @@ PY
   run $fine arkode-imex - 1
   run $fine cvode-bdf - 1
   run $fine arkode-erk - 0.25
-  run $coarse rk4 5e-6 2
-  run $coarse newmark 1e-5 2
-  run $coarse arkode-imex - 2
+  # The coarse mesh W1 has always measured (the example itself runs the fine model since W6).
+  mesh=(--set shafts.driver.element_length=100mm --set shafts.driven.element_length=100mm)
+  run $coarse rk4 5e-6 2 "${mesh[@]}"
+  run $coarse newmark 1e-5 2 "${mesh[@]}"
+  run $coarse arkode-imex - 2 "${mesh[@]}"
 } | tee "$out"
 rm -f "$tmp"
 echo "stored in $out"

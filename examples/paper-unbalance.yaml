@@ -1,9 +1,12 @@
-# The seed paper's unbalance study (its Table 5), on the coarse mesh of examples/quick-review.yaml
-# (100 mm elements, 60 DOF, RK4 at 5e-6 s; docs/paper-table3.md compares it with the fine model).
+# The seed paper's unbalance study (its Table 5), on the fine model of examples/seed-baseline.yaml:
+# 25 mm elements (156 DOF), integrated on its reduced (Craig-Bampton) model (solver.reduction: auto, 74
+# coordinates) by the paper's RK4 at 2.5e-6 s, inside that model's stability limit of 2.94e-6 s.
+# The coarse mesh (100 mm elements, 60 DOF; its modes above 12 kHz are 17 % off, docs/paper-table3.md)
+# stays for exploration: --set shafts.driver.element_length=100mm --set shafts.driven.element_length=100mm
 # Every value the paper does not state is marked "assumed" with the reason beside it.
-# Run: gearrotor run examples/paper-unbalance.yaml -o out   (measured 44.9 s with --jobs 2 on a 2-core machine whose
-# other core was busy, tree of commit 7f15c0e; issue 18 had 158.5 s. With unbalance on the wheel the forcing repeats every
-# 5 revolutions: one such point at 3000 rpm is 1.8 s, against 9.8 s with --method simulate, bench/bench_w8.sh)
+# Run: gearrotor run examples/paper-unbalance.yaml -o out --jobs 2   (71 s, tree of w6 before its first
+# commit, on a 2-core machine whose other core was busy, load 1.7). With unbalance on the wheel the forcing
+# repeats every 5 revolutions (bench/bench_w8.sh times one such point).
 study:
   name: paper-unbalance
   title: "Seed paper: balanced against 20 um of unbalance on both gears (its Table 5)"
@@ -16,13 +19,14 @@ materials:
 
 shafts:
   - name: driver
-    element_length: 100 mm      # assumed: coarse, 3 elements over 300 mm, for a one-minute review
+    element_length: 25 mm       # assumed: the fine model, 12 elements over 300 mm (as examples/seed-baseline.yaml);
+                                # 100 mm (3 elements, 60 DOF) is the coarse mesh for exploration, see the header
     segments:
       - length: 300 mm          # paper: L = 300 mm
         outer_diameter: 20 mm   # paper: D = 20 mm
         material: steel         # assumed: solid steel shaft
   - name: driven
-    element_length: 100 mm      # assumed: as the driver
+    element_length: 25 mm       # assumed: as the driver
     segments:
       - length: 300 mm          # assumed: the paper gives one shaft geometry; the driven shaft is taken equal
         outer_diameter: 20 mm   # assumed: as the driver shaft
@@ -125,8 +129,12 @@ model:
   gravity: 9.81 m/s^2           # assumed: horizontal shafts, gravity along -y
 
 solver:
-  method: rk4                   # paper: RK4; on this coarse mesh its stability limit is 8.5e-6 s
-  step: 5e-6 s                  # assumed: below that limit (the paper's 1e-5 s is above it)
+  method: rk4                   # paper: RK4. On the reduced fine model its stability limit is 2.94e-6 s (5.37e-6 s
+                                # with 400 mm shafts; its highest mode is 151 kHz); on the full fine model 1.7e-7 s
+  step: 2.5e-6 s                # assumed: a quarter of the paper's 1e-5 s, below that limit (the paper's is above it;
+                                # on the coarse mesh, whose limit is 8.5e-6 s, this step is also what runs)
+  reduction: auto               # assumed: default; the time response and the shooting run on the Craig-Bampton
+                                # model, checked to 0.5 % against the full one up to 3 x the top mesh frequency
   rtol: 1e-6                    # assumed: default, for the adaptive solvers (--solver arkode-imex, cvode-bdf)
   atol: 1e-12                   # assumed: default (SI: m, m/s)
 

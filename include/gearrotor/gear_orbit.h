@@ -31,6 +31,11 @@ typedef struct {
   double h;                          /* RK4 step, s (0: 5e-6); refused above the stability limit */
   gr_forces_options_t forces;        /* which forces act (default all) */
   char probe[96];                    /* recorded at each orbit's Poincare point ("" : mesh.dte) */
+  /* Integrate the model's reduced model (model->reduced, the coordinates gr_simulate integrates) instead
+   * of the full one, when it has one and no builder is set. States given and returned stay physical
+   * (n_dof of the full model); the problem's state is [q; q' / s], 2 x the reduced coordinates. Speeds
+   * above the one the reduced model was checked at are refused. */
+  bool reduced;
 } gr_gear_orbit_opts_t;
 
 gr_gear_orbit_opts_t gr_gear_orbit_opts_default(void);
@@ -53,17 +58,19 @@ double gr_gear_orbit_period_revs(const gr_gear_orbit_t *g);
 double gr_gear_orbit_period(const gr_gear_orbit_t *g, double p);
 
 /* A start for the shooting at p: the time response from the static equilibrium after transient_revs
- * driver revolutions (a whole number of forcing periods), in the orbit state (2 n_dof entries,
- * y_out). Also sets the problem's state scales from it. */
+ * driver revolutions (a whole number of forcing periods), in the orbit state (gr_gear_orbit_problem(g)->n
+ * entries, y_out). Also sets the problem's state scales from it. */
 gr_status gr_gear_orbit_start(gr_gear_orbit_t *g, double p, double transient_revs, double *y_out,
                               gr_error_t *err);
 
-/* The orbit state y (2 n_dof) of the physical state x, v (n_dof each) at p, and the problem's state
- * scales set from it: the guess of a shooting that continues a time response. */
+/* The orbit state y (problem n) of the physical state x, v (the full model's n_dof each) at p, and the
+ * problem's state scales set from it: the guess of a shooting that continues a time response. */
 gr_status gr_gear_orbit_state_of(gr_gear_orbit_t *g, double p, const double *x, const double *v, double *y,
                                  gr_error_t *err);
 /* The physical state x, v of an orbit state y (after gr_gear_orbit_state_of or _start). */
 void gr_gear_orbit_physical(const gr_gear_orbit_t *g, const double *y, double *x, double *v);
+/* The reduced model the flow runs on (opts.reduced), or NULL: the full model. */
+const gr_reduced_t *gr_gear_orbit_reduced(const gr_gear_orbit_t *g);
 
 #ifdef __cplusplus
 }

@@ -78,6 +78,12 @@ typedef struct {
   const gr_transient_stop_t *transient_stop; /* NULL: the whole transient, without checks */
 } gr_simulate_request_t;
 
+/* Whether reduced model r, checked at its r->speed, stands for the full model at driver speed `speed`
+ * (rad/s): at or below the check speed, to 1e-6 of it (a speed computed as from + k step may land a few
+ * units of rounding, or of a rpm conversion, above the check speed it is meant to equal; the check's
+ * frequency bound is 0.5 %). */
+bool gr_reduced_covers(const gr_reduced_t *r, double speed);
+
 /* A request filled from a study's solver and simulate sections at driver speed `speed` (rad/s: the
  * study's operating speed, for one). */
 gr_simulate_request_t gr_simulate_request_default(double speed, const gr_solver_options_t *solver,

@@ -120,6 +120,9 @@ typedef struct {
   size_t probe, rate; /* columns of sim: the probe and its time derivative */
   int samples_per_rev;
   char label[48]; /* the state from the stroboscopic samples ("" when it could not be classified) */
+  /* How the record was had: "orbit of 1 mesh period by shooting: ...; record = its cycle repeated", or
+   * "simulated (why the orbit was not taken)"; "" when the forcing is not periodic (simulated). */
+  char note[160];
 } gr_study_snapshot_t;
 
 typedef struct {

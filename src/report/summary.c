@@ -549,8 +549,9 @@ static json_t *snapshots_json(const ctx_t *x) {
       snprintf(data, sizeof data, "data/snap-%.0f/%s.csv", s->speed * GR_RPM_PER_RAD_S, kinds[k]);
       json_object_set_new(figs, kinds[k], figure(x, base, data));
     }
-    json_array_append_new(arr, json_pack("{s:f, s:o, s:o}", "speed_rpm", s->speed * GR_RPM_PER_RAD_S, "label",
-                                         s->label[0] ? json_string(s->label) : json_null(), "figures", figs));
+    json_array_append_new(arr, json_pack("{s:f, s:o, s:o, s:o}", "speed_rpm", s->speed * GR_RPM_PER_RAD_S,
+                                         "label", s->label[0] ? json_string(s->label) : json_null(), "record",
+                                         s->note[0] ? json_string(s->note) : json_null(), "figures", figs));
   }
   return arr;
 }

@@ -285,6 +285,10 @@ gr_status gr_static_start(const gr_model_t *model, const gr_forces_options_t *op
   return st;
 }
 
+bool gr_reduced_covers(const gr_reduced_t *r, double speed) {
+  return speed <= r->speed * (1 + 1e-6);
+}
+
 /* The reduced model a run integrates: the model's own or, above the speed its bound was checked at,
  * one checked at this speed (then *owned). NULL: the full model. */
 static gr_status pick_reduced(const gr_model_t *model, const gr_simulate_request_t *req, gr_reduced_t **owned,
@@ -294,7 +298,7 @@ static gr_status pick_reduced(const gr_model_t *model, const gr_simulate_request
   const gr_reduced_t *r = model->reduced;
   if (!r || req->full_model)
     return GR_OK;
-  if (req->speed <= r->speed * (1 + 1e-9)) {
+  if (gr_reduced_covers(r, req->speed)) {
     *red = r;
     return GR_OK;
   }

@@ -5,6 +5,7 @@
 #include "gearrotor/simulate.h"
 #include "gearrotor/solve.h"
 
+#include <cblas.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -13,7 +14,9 @@ struct gr_gear_orbit {
   const gr_study_t *study;
   const gr_model_t *model;
   gr_gear_orbit_opts_t o;
-  size_t n_dof;
+  /* The model's reduced model when the flow runs on it (opts.reduced), else NULL: the full model. */
+  const gr_reduced_t *red;
+  size_t n_dof; /* coordinates the flow carries: the reduced model's, or the full model's DOF */
   double period_revs;
   double s0; /* velocity scale fixed at the first build, so the state means the same at every p */
   gr_probe_t probe;
@@ -107,11 +110,20 @@ static gr_status ensure(gr_gear_orbit_t *g, double p, gr_error_t *err) {
     }
   } else {
     g->cur_study = g->study;
-    g->cur_model = g->model;
+    g->cur_model = g->red ? &g->red->model : g->model;
     g->speed = p;
   }
   if (!(g->speed > 0) || !isfinite(g->speed)) {
     st = gr_error_add(err, GR_E_INPUT, "gear orbit: the speed must be positive (got %g rad/s)", g->speed);
+    release(g);
+    return st;
+  }
+  /* Above the speed its frequencies were checked at, the reduced model is not known to be the full
+   * model's (gr_simulate builds another one there; an orbit cannot change its coordinates). */
+  if (g->red && !gr_reduced_covers(g->red, g->speed)) {
+    st = gr_error_add(err, GR_E_INPUT,
+                      "gear orbit: %.1f rpm is above the %.1f rpm the reduced model was checked at",
+                      g->speed * 60 / (2 * GR_PI), g->red->speed * 60 / (2 * GR_PI));
     release(g);
     return st;
   }
@@ -192,10 +204,10 @@ static gr_status probe(void *ctx, double p, const double *y, double *values, gr_
   gr_bearing_state_t bs;
   switch (pr->kind) {
   case GR_PROBE_DOF:
-    values[0] = y[pr->index];
+    values[0] = g->red ? gr_reduced_value(g->red, pr->index, y) : y[pr->index];
     break;
   case GR_PROBE_DOF_VELOCITY:
-    values[0] = v[pr->index];
+    values[0] = g->red ? gr_reduced_value(g->red, pr->index, v) : v[pr->index];
     break;
   case GR_PROBE_MESH_DEFLECTION:
   case GR_PROBE_MESH_RATE:
@@ -239,7 +251,10 @@ gr_status gr_gear_orbit_create(const gr_study_t *study, const gr_model_t *model,
     g->o.h = 5e-6;
   if (g->o.builder && !(g->o.speed > 0))
     g->o.speed = study->operating.speed;
-  g->n_dof = model->n_dof;
+  /* Each parameter value of a builder has its own model and reduced basis, and continuation needs one
+   * set of coordinates: with a builder the flow stays on the full model. */
+  g->red = g->o.reduced && !g->o.builder ? model->reduced : NULL;
+  g->n_dof = g->red ? g->red->model.n_dof : model->n_dof;
   g->period_revs = gr_forcing_least_period_revs(sys, model);
   g->scale = gr_calloc(2 * g->n_dof, sizeof *g->scale, err);
   if (!g->scale) {
@@ -305,13 +320,20 @@ static void set_scales(gr_gear_orbit_t *g, const double *y) {
   }
 }
 
-/* y = [x; v / s], and the problem's scales from it (after ensure). */
+/* y = [x; v / s] of the physical x, v (projected on the reduced coordinates when the flow runs on them:
+ * exact for a state of the reduced model, such as a reduced time response's), and the problem's scales
+ * from it (after ensure). */
 static void to_orbit_state(gr_gear_orbit_t *g, const double *x, const double *v, double *y) {
   const size_t n = g->n_dof;
-  for (size_t i = 0; i < n; ++i) {
-    y[i] = x[i];
-    y[n + i] = v[i] / g->c.s;
+  if (g->red) {
+    gr_reduced_project(g->red, x, y);
+    gr_reduced_project(g->red, v, y + n);
+  } else {
+    memcpy(y, x, n * sizeof *y);
+    memcpy(y + n, v, n * sizeof *y);
   }
+  for (size_t i = 0; i < n; ++i)
+    y[n + i] /= g->c.s;
   set_scales(g, y);
 }
 
@@ -332,7 +354,9 @@ gr_status gr_gear_orbit_start(gr_gear_orbit_t *g, double p, double transient_rev
   req.samples_per_rev = 4;
   gr_simulation_t sim;
   memset(&sim, 0, sizeof sim);
-  if ((st = gr_simulate(&cur->system, g->cur_model, &req, &sim, err)) != GR_OK)
+  /* gr_simulate takes the full model (and integrates its reduced one where it has it). */
+  const gr_model_t *full = g->built ? &g->cmodel : g->model;
+  if ((st = gr_simulate(&cur->system, full, &req, &sim, err)) != GR_OK)
     return gr_error_add(err, st, "gear orbit: the start's time response failed at %.1f rpm",
                         g->speed * 60 / (2 * GR_PI));
   to_orbit_state(g, sim.x_final, sim.v_final, y_out);
@@ -351,8 +375,18 @@ gr_status gr_gear_orbit_state_of(gr_gear_orbit_t *g, double p, const double *x, 
 
 void gr_gear_orbit_physical(const gr_gear_orbit_t *g, const double *y, double *x, double *v) {
   const size_t n = g->n_dof;
+  if (g->red) {
+    gr_reduced_expand(g->red, y, x);
+    gr_reduced_expand(g->red, y + n, v);
+    cblas_dscal((int)g->red->n_full, g->s0, v, 1);
+    return;
+  }
   for (size_t i = 0; i < n; ++i) {
     x[i] = y[i];
     v[i] = g->s0 * y[n + i];
   }
+}
+
+const gr_reduced_t *gr_gear_orbit_reduced(const gr_gear_orbit_t *g) {
+  return g->red;
 }

@@ -5,6 +5,7 @@
 #include "gearrotor/classify.h"
 #include "gearrotor/config.h"
 #include "gearrotor/gear_orbit.h"
+#include "sweep_internal.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -544,6 +545,35 @@ static void snapshot_label(const gr_study_case_t *c, gr_study_snapshot_t *s) {
  * f_r / 50. */
 #define SNAPSHOT_REVS_MAX 50
 
+/* A snapshot's record. Its transient is what a sweep point's is (method auto, docs/sweeps.md): where the
+ * periodic orbit of the forcing attracts the start so closely that the time response would record it,
+ * the record is that orbit's cycle, shot and repeated; otherwise the transient is integrated. Why: on
+ * the fine model the 200 revolutions of transient were nearly all of a speed sweep study's time (4
+ * snapshots 121 s of 148 s), for figures of an orbit a few Newton steps find. */
+static gr_status snapshot_record(const gr_study_case_t *c, const gr_simulate_request_t *req,
+                                 const char *probe, gr_study_snapshot_t *s, gr_error_t *err) {
+  const gr_system_t *sys = &c->study.system;
+  const double period = gr_forcing_period_revs(sys, &c->model);
+  bool taken = false;
+  if (gr_forcing_is_periodic(sys, &c->model) && sys->n_meshes > 0) {
+    gr_sweep_request_t sw = gr_sweep_request_default(&c->study, s->speed, s->speed, 1);
+    snprintf(sw.probe, sizeof sw.probe, "%s", probe);
+    gr_simulate_request_t sr = *req;
+    sr.transient_revs = ceil(req->transient_revs / period - 1e-9) * period;
+    gr__orbit_memo_t memo = {0};
+    size_t strobe_period = 0;
+    const gr_status st = gr__sweep_orbit_point(&c->study, &c->model, &sw, &sr, period, &memo, &s->sim, &taken,
+                                               &strobe_period, s->note, sizeof s->note);
+    gr__orbit_memo_free(&memo);
+    if (st != GR_OK)
+      return gr_error_add(err, st, "run: snapshot at %.0f rpm: out of memory shooting its orbit",
+                          s->speed * GR_RPM_PER_RAD_S);
+  }
+  if (taken)
+    return GR_OK;
+  return gr_simulate(sys, &c->model, req, &s->sim, err);
+}
+
 static gr_status snapshots(runner_t *r, gr_error_t *err) {
   gr_study_case_t *c = &r->res->base;
   const gr_analyses_t *a = &c->study.analyses;
@@ -567,7 +597,7 @@ static gr_status snapshots(runner_t *r, gr_error_t *err) {
     if (req.revs > SNAPSHOT_REVS_MAX)
       req.revs = SNAPSHOT_REVS_MAX;
     say(r, "snapshot at %.0f rpm", s->speed * GR_RPM_PER_RAD_S);
-    st = gr_simulate(&c->study.system, &c->model, &req, &s->sim, err);
+    st = snapshot_record(c, &req, probes[s->probe].name, s, err);
     free(probes);
     if (st != GR_OK)
       return st;

@@ -99,6 +99,9 @@ typedef struct {
   size_t periods; /* 1 or 2 (0: 1) */
   double *mono;   /* n x n, NULL before the first orbit */
   size_t n;
+  /* The coordinates mono is in: 0 for the full model's DOF, else a digest of the reduced basis (a
+   * study-key sweep builds each point's reduced model anew, and another basis makes it meaningless). */
+  uint64_t basis;
 } gr__orbit_memo_t;
 
 void gr__orbit_memo_free(gr__orbit_memo_t *memo);

@@ -115,6 +115,20 @@ static gr_status transient_left(size_t n, const double *mono, size_t maps, doubl
   return GR_OK;
 }
 
+/* A digest of the coordinates the orbit's flow runs in (gr__orbit_memo_t.basis): 0 for the full
+ * model's DOF, else FNV-1a over the reduced model's basis T. */
+static uint64_t basis_of(const gr_gear_orbit_t *g) {
+  const gr_reduced_t *red = gr_gear_orbit_reduced(g);
+  if (!red)
+    return 0;
+  uint64_t h = 1469598103934665603ull;
+  const unsigned char *b = (const unsigned char *)red->T;
+  const size_t len = red->n_full * red->model.n_dof * sizeof *red->T;
+  for (size_t i = 0; i < len; ++i)
+    h = (h ^ b[i]) * 1099511628211ull;
+  return h ? h : 1;
+}
+
 /* Shoots the orbit from (x, v), or from a short time response when x is NULL. On GR_OK *taken says
  * whether the orbit is the point's steady state; why names the reason when it is not. */
 static gr_status shoot(gr_gear_orbit_t *g, double speed, const double *x, const double *v, size_t periods,
@@ -131,7 +145,8 @@ static gr_status shoot(gr_gear_orbit_t *g, double speed, const double *x, const 
     return st;
   }
   const gr_orbit_problem_t *pb = gr_gear_orbit_problem(g);
-  const bool chord = x && memo->mono && memo->n == n && memo->periods == periods;
+  const bool chord =
+      x && memo->mono && memo->n == n && memo->periods == periods && memo->basis == basis_of(g);
   const gr_orbit_newton_t newton = {.tol = 1e-9,
                                     .max_iter = chord ? CHORD_ITERATIONS
                                                 : x   ? CONTINUED_ITERATIONS
@@ -220,9 +235,11 @@ void gr__orbit_memo_free(gr__orbit_memo_t *memo) {
 }
 
 /* Keeps a converged orbit's monodromy for the next point. */
-static gr_status remember(gr__orbit_memo_t *memo, const gr_orbit_point_t *orbit, gr_error_t *err) {
+static gr_status remember(gr__orbit_memo_t *memo, const gr_gear_orbit_t *g, const gr_orbit_point_t *orbit,
+                          gr_error_t *err) {
   if (!orbit->mono)
     return GR_OK;
+  memo->basis = basis_of(g);
   if (memo->n != orbit->n) {
     free(memo->mono);
     memo->n = 0;
@@ -248,9 +265,12 @@ gr_status gr__sweep_orbit_point(const gr_study_t *study, const gr_model_t *model
   gr_error_t err;
   gr_error_init(&err);
   gr_gear_orbit_opts_t opt = gr_gear_orbit_opts_default();
-  /* The orbit of the discrete map the simulation would iterate: the same RK4 step. */
+  /* The orbit of the discrete map the simulation would iterate: the same RK4 step, on the same model
+   * (the reduced one where gr_simulate integrates it; on a fine mesh the full model's RK4 limit is far
+   * below any affordable step, 1.7e-7 s at 25 mm elements against 2.9e-6 s reduced). */
   if (sr->solver.kind == GR_SOLVER_RK4 && sr->solver.step > 0)
     opt.h = sr->solver.step;
+  opt.reduced = !sr->full_model;
   snprintf(opt.probe, sizeof opt.probe, "%s", req->probe);
   gr_gear_orbit_t *g = NULL;
   gr_orbit_point_t orbit;
@@ -276,7 +296,7 @@ gr_status gr__sweep_orbit_point(const gr_study_t *study, const gr_model_t *model
                fresh ? fmax(sr->transient_revs - START_REVS, 1.0) / least : transient_periods, &orbit, taken,
                &probe_left, why, sizeof why, &err);
     if (st == GR_OK)
-      st = remember(memo, &orbit, &err);
+      st = remember(memo, g, &orbit, &err);
     const bool other = st == GR_OK ? (!*taken && (n_per == 2 || doubling(&orbit))) : (n_per == 2);
     if (st == GR_E_NOMEM || *taken || !other)
       break;
@@ -307,8 +327,8 @@ gr_status gr__sweep_orbit_point(const gr_study_t *study, const gr_model_t *model
       r1.v0 = v;
       r1.transient_revs = 0;
       r1.revs = (double)per / (double)spr;
-      /* The orbit is the full model's; its cycle is integrated on the same model and step. */
-      r1.full_model = true;
+      /* Its cycle is integrated on the orbit's model and step. */
+      r1.full_model = gr_gear_orbit_reduced(g) == NULL;
       r1.solver.kind = GR_SOLVER_RK4;
       r1.solver.step = opt.h;
       st = gr_simulate(sys, model, &r1, &one, &err);

@@ -249,6 +249,14 @@ static void test_report_folder(void **state) {
     }
   }
   assert_true(torque);
+  /* The snapshot at 3000 rpm, period-1 in the sweep: its transient is the attracting orbit's, shot
+   * (docs/sweeps.md, "One point"), and its record that orbit's cycle. */
+  json_t *snap = json_array_get(json_object_get(s, "snapshots"), 0);
+  assert_string_equal(json_string_value(json_object_get(snap, "label")), "period-1");
+  const char *record = json_string_value(json_object_get(snap, "record"));
+  assert_non_null(record);
+  assert_non_null(strstr(record, "by shooting"));
+  assert_non_null(strstr(record, "record = its cycle repeated"));
   check_schema_doc(s);
   json_decref(s);
 

@@ -19,6 +19,14 @@
 
 static const double RPM = 2 * GR_PI / 60;
 
+/* The coarse mesh (100 mm elements, 60 DOF, RK4 at 5e-6 s) the tests on examples/paper-speed-sweep.yaml
+ * were written for; the example itself runs the fine model (25 mm). */
+static void coarse_mesh(gr_study_t *study) {
+  for (size_t s = 0; s < study->system.n_shafts; ++s)
+    study->system.shafts[s].element_length = 0.1;
+  study->solver.step = 5e-6;
+}
+
 static void load(const char *file, int reduction, gr_study_t *study, gr_model_t *model) {
   gr_error_t err;
   gr_error_init(&err);
@@ -26,6 +34,8 @@ static void load(const char *file, int reduction, gr_study_t *study, gr_model_t 
   if (st != GR_OK)
     print_error("%s\n", err.text);
   assert_int_equal(st, GR_OK);
+  if (strstr(file, "paper-speed-sweep"))
+    coarse_mesh(study);
   study->solver.reduction = reduction;
   st = gr_study_build_model(study, model, &err);
   if (st != GR_OK)
@@ -156,6 +166,7 @@ static void test_unbalance_node(void **state) {
   gr_error_t err;
   gr_error_init(&err);
   assert_int_equal(gr_config_load(GR_SOURCE_DIR "/examples/paper-speed-sweep.yaml", &study, &err), GR_OK);
+  coarse_mesh(&study);
   study.solver.reduction = GR_REDUCTION_AUTO;
   study.system.gears[1].eccentricity = 20e-6;
   assert_int_equal(gr_study_build_model(&study, &model, &err), GR_OK);
@@ -177,6 +188,7 @@ static void test_too_few_modes(void **state) {
   gr_error_t err;
   gr_error_init(&err);
   assert_int_equal(gr_config_load(GR_SOURCE_DIR "/examples/paper-speed-sweep.yaml", &study, &err), GR_OK);
+  coarse_mesh(&study);
   study.solver.reduction = 1;
   gr_status st = gr_study_build_model(&study, &model, &err);
   assert_int_equal(st, GR_E_INPUT);

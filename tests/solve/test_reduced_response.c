@@ -23,6 +23,11 @@ static void load(gr_study_t *study, gr_model_t *model) {
   if (st != GR_OK)
     print_error("%s\n", err.text);
   assert_int_equal(st, GR_OK);
+  /* The coarse mesh (100 mm elements, 60 DOF, RK4 at 5e-6 s) this test was written for; the example
+   * itself runs the fine model. */
+  for (size_t s = 0; s < study->system.n_shafts; ++s)
+    study->system.shafts[s].element_length = 0.1;
+  study->solver.step = 5e-6;
   study->solver.reduction = GR_REDUCTION_AUTO;
   study->system.gears[0].eccentricity = 20e-6; /* an unbalance drives the lateral DOF at the shaft speed */
   st = gr_study_build_model(study, model, &err);

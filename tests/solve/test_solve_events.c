@@ -23,6 +23,14 @@ typedef struct {
   double k, l, v0;
 } deadzone_t;
 
+/* The coarse mesh (100 mm elements, 60 DOF, RK4 at 5e-6 s) the tests on examples/paper-speed-sweep.yaml
+ * were written for; the example itself runs the fine model (25 mm). */
+static void coarse_mesh(gr_study_t *study) {
+  for (size_t s = 0; s < study->system.n_shafts; ++s)
+    study->system.shafts[s].element_length = 0.1;
+  study->solver.step = 5e-6;
+}
+
 static double dead_zone(double x, double l) {
   return x > l ? x - l : (x < -l ? x + l : 0.0);
 }
@@ -241,6 +249,7 @@ static void test_gear_model_separation(void **state) {
   gr_error_t err;
   gr_error_init(&err);
   assert_int_equal(gr_config_load(GR_SOURCE_DIR "/examples/paper-speed-sweep.yaml", &study, &err), GR_OK);
+  coarse_mesh(&study);
   assert_false(study.solver.no_events); /* solver.events defaults to true */
   study.system.meshes[0].n_te = 1;
   study.system.meshes[0].te_cos[0] = 10e-6;
@@ -328,6 +337,7 @@ static void test_transient_stop(void **state) {
   gr_error_t err;
   gr_error_init(&err);
   assert_int_equal(gr_config_load(GR_SOURCE_DIR "/examples/paper-speed-sweep.yaml", &study, &err), GR_OK);
+  coarse_mesh(&study);
   assert_int_equal(gr_study_build_model(&study, &model, &err), GR_OK);
   const double t_rev = 2 * GR_PI / (6000 * RPM);
   stop_probe_t a, b;

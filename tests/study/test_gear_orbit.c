@@ -16,6 +16,7 @@
 
 #include "gearrotor/config.h"
 #include "gearrotor/gear_orbit.h"
+#include "gearrotor/simulate.h"
 
 static const double RPM = 2 * GR_PI / 60;
 
@@ -165,6 +166,81 @@ static void test_te_variant_period_doubling(void **state) {
   gr_study_free(&study);
 }
 
+/* The fine model (25 mm elements, 156 DOF) with RK4 at 2.5e-6 s: the full model's RK4 limit is far below
+ * that step (1.7e-7 s), so the orbit runs on the reduced model (opts.reduced), in its coordinates. The
+ * states given and returned stay physical: the orbit's physical state projects back onto itself, and
+ * gr_simulate from it (the same reduced model and step) returns after one mesh period. */
+static void test_reduced_model_orbit(void **state) {
+  (void)state;
+  gr_study_t study;
+  gr_model_t model;
+  gr_error_t err;
+  gr_error_init(&err);
+  assert_int_equal(gr_config_load(GR_SOURCE_DIR "/examples/seed-baseline.yaml", &study, &err), GR_OK);
+  study.solver.kind = GR_SOLVER_RK4;
+  study.solver.step = 2.5e-6;
+  assert_int_equal(gr_study_build_model(&study, &model, &err), GR_OK);
+  assert_non_null(model.reduced);
+  const size_t nr = model.reduced->model.n_dof, n = model.n_dof;
+  gr_gear_orbit_opts_t o = gr_gear_orbit_opts_default();
+  o.h = 2.5e-6;
+  gr_gear_orbit_t *g = NULL;
+  double *y = calloc(2 * n, sizeof *y);
+  assert_int_equal(gr_gear_orbit_create(&study, &model, &o, &g, &err), GR_OK);
+  assert_null(gr_gear_orbit_reduced(g));
+  assert_int_equal(gr_gear_orbit_start(g, 3000 * RPM, 2, y, &err), GR_E_INPUT);
+  assert_non_null(strstr(err.text, "stability limit"));
+  gr_gear_orbit_free(g);
+
+  gr_error_init(&err);
+  o.reduced = true;
+  assert_int_equal(gr_gear_orbit_create(&study, &model, &o, &g, &err), GR_OK);
+  assert_ptr_equal(gr_gear_orbit_reduced(g), model.reduced);
+  const gr_orbit_problem_t *pb = gr_gear_orbit_problem(g);
+  assert_int_equal(pb->n, 2 * nr);
+  assert_int_equal(gr_gear_orbit_start(g, 3000 * RPM, 2, y, &err), GR_OK);
+  gr_orbit_point_t pt;
+  const int rc = gr_orbit_shoot(pb, 1, 3000 * RPM, y, NULL, &pt, &err);
+  if (rc != GR_OK)
+    fprintf(stderr, "%s\n", err.text);
+  assert_int_equal(rc, GR_OK);
+  assert_true(pt.residual < 1e-9);
+  assert_true(pt.stable);
+
+  double *x = calloc(n, sizeof *x), *v = calloc(n, sizeof *v), *y2 = calloc(pb->n, sizeof *y2);
+  gr_gear_orbit_physical(g, pt.y, x, v);
+  assert_int_equal(gr_gear_orbit_state_of(g, 3000 * RPM, x, v, y2, &err), GR_OK);
+  for (size_t i = 0; i < pb->n; ++i)
+    assert_true(fabs(y2[i] - pt.y[i]) <= 1e-9 * pb->scale[i]);
+
+  gr_simulate_request_t req = gr_simulate_request_default(3000 * RPM, &study.solver, &study.simulate);
+  req.x0 = x;
+  req.v0 = v;
+  req.transient_revs = 0;
+  req.revs = 1.0 / 40;
+  req.samples_per_rev = 40 * 32;
+  gr_probe_t dte;
+  assert_int_equal(gr_probe_lookup(&study.system, &model, "mesh.dte", &dte, &err), GR_OK);
+  req.probes = &dte;
+  req.n_probes = 1;
+  gr_simulation_t sim;
+  assert_int_equal(gr_simulate(&study.system, &model, &req, &sim, &err), GR_OK);
+  assert_int_equal(sim.n_coordinates, nr);
+  const double pp = gr_simulation_peak_to_peak(&sim, 0);
+  const double back = fabs(sim.values[sim.n_samples - 1] - sim.values[0]);
+  printf("fine model, reduced to %zu coordinates: %zu Newton steps, max |mu| %.4f, dte peak-to-peak %.4g m, "
+         "returns to %.3g of it after one mesh period\n",
+         nr, pt.iterations, pt.max_abs_mu, pp, back / pp);
+  assert_true(pp > 1e-8);
+  assert_true(back < 1e-4 * pp);
+  gr_simulation_free(&sim);
+  GR_FREE_ALL(x, v, y2, y);
+  gr_orbit_point_free(&pt);
+  gr_gear_orbit_free(g);
+  gr_model_free(&model);
+  gr_study_free(&study);
+}
+
 /* Ball bearings: the forcing has no period, an explicit error. */
 static void test_ball_bearings_refused(void **state) {
   (void)state;
@@ -190,6 +266,7 @@ int main(void) {
       cmocka_unit_test(test_period1_orbit_at_3000rpm),
       cmocka_unit_test(test_unbalance_orbit_from_subperiod_estimate),
       cmocka_unit_test(test_te_variant_period_doubling),
+      cmocka_unit_test(test_reduced_model_orbit),
       cmocka_unit_test(test_ball_bearings_refused),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

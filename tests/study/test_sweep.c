@@ -308,6 +308,11 @@ static void load_paper(gr_study_t *study, gr_model_t *model, double te) {
   gr_error_t err;
   gr_error_init(&err);
   assert_int_equal(gr_config_load(GR_SOURCE_DIR "/examples/paper-speed-sweep.yaml", study, &err), GR_OK);
+  /* The coarse mesh (100 mm elements, 60 DOF, RK4 at 5e-6 s) these tests were written for; the example
+   * itself runs the fine model. */
+  for (size_t s = 0; s < study->system.n_shafts; ++s)
+    study->system.shafts[s].element_length = 0.1;
+  study->solver.step = 5e-6;
   study->system.meshes[0].n_te = te > 0 ? 1 : 0;
   study->system.meshes[0].te_cos[0] = te;
   study->system.meshes[0].te_sin[0] = 0;
