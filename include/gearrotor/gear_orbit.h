@@ -71,6 +71,30 @@ gr_status gr_gear_orbit_state_of(gr_gear_orbit_t *g, double p, const double *x, 
 void gr_gear_orbit_physical(const gr_gear_orbit_t *g, const double *y, double *x, double *v);
 /* The reduced model the flow runs on (opts.reduced), or NULL: the full model. */
 const gr_reduced_t *gr_gear_orbit_reduced(const gr_gear_orbit_t *g);
+/* The orbit state of the physical x, v (the full model's n_dof each), the problem's scales left as they
+ * are (gr_gear_orbit_state_of sets them). */
+void gr_gear_orbit_project(const gr_gear_orbit_t *g, const double *x, const double *v, double *y);
+/* The static equilibrium at p in the orbit state (the start of a time response), and the problem's state
+ * scales set from it. */
+gr_status gr_gear_orbit_static(gr_gear_orbit_t *g, double p, double *y, gr_error_t *err);
+
+/* What gr_gear_orbit_unbalance_guess did. */
+typedef struct {
+  size_t monodromies; /* of one mesh period, at the balanced orbit's iterates */
+  size_t flows;       /* of one mesh period, without variational equations */
+  size_t iterations;  /* chord iterations of the balanced orbit */
+  double residual;    /* scaled residual of the balanced orbit */
+  double fit_sv;      /* conditioning of the fit of the unbalance response (1 best) */
+} gr_gear_orbit_guess_t;
+
+/* The orbit of a forcing period made long by unbalance (gr_orbit_problem_t.sub_periods > 1) from flows of
+ * one mesh period: the balanced machine's orbit from y_start (problem n entries) and, to first order, what
+ * the unbalance adds to it (gear_orbit.c says how). y_out gets the guess of the orbit's state at t = 0,
+ * mono (n x n, or NULL) the period's monodromy estimated as the mesh period's raised to sub_periods. The
+ * guess is not checked on the whole period: the caller does that. Errors: no unbalance, frequencies the
+ * samples cannot separate, a balanced orbit that does not converge. */
+gr_status gr_gear_orbit_unbalance_guess(gr_gear_orbit_t *g, double p, const double *y_start, double *y_out,
+                                        double *mono, gr_gear_orbit_guess_t *info, gr_error_t *err);
 
 #ifdef __cplusplus
 }

@@ -119,6 +119,17 @@ gr_status gr_ode_rk4_flow(const gr_ode_t *ode, double t0, double t1, size_t n_st
 gr_status gr_ode_rk4_advance(const gr_ode_t *ode, double t0, double t1, size_t n_steps, double *y,
                              gr_error_t *err);
 
+/* y = alpha A x + beta y for a column-major m x n matrix A (leading dimension lda) and vectors x (n)
+ * and y (m) that do not overlap A or each other; beta 0 ignores y's contents. The product of the small
+ * dense right-hand sides stepped here millions of times, faster than a BLAS call at their sizes
+ * (src/ode/gemv.c says why and by how much); the sums may round differently from BLAS's. */
+void gr_ode_gemv(size_t m, size_t n, double alpha, const double *A, size_t lda, const double *x, double beta,
+                 double *y);
+/* y += sum over k < n_cols of A[:, cols[k]] x[cols[k]]: the product with a vector that is zero outside
+ * cols (a force on a few DOF), same rules. */
+void gr_ode_gemv_cols(size_t m, const double *A, size_t lda, const size_t *cols, size_t n_cols,
+                      const double *x, double *y);
+
 #ifdef __cplusplus
 }
 #endif

@@ -99,6 +99,13 @@ gr_status gr_orbit_floquet(size_t n, const double *mono, double *mu_re, double *
 gr_status gr_orbit_shoot(const gr_orbit_problem_t *pb, size_t periods, double p, const double *y_guess,
                          const gr_orbit_newton_t *newton, gr_orbit_point_t *out, gr_error_t *err);
 
+/* The orbit point of a state y (n entries) found otherwise than by gr_orbit_shoot, with a monodromy mono
+ * (n x n, column-major) of `periods` forcing periods at p: its multipliers, the probes at y and the
+ * stability, without a flow. estimated sets mono_estimated; residual is NaN and iterations 0, for the
+ * caller to fill. */
+gr_status gr_orbit_point_make(const gr_orbit_problem_t *pb, size_t periods, double p, const double *y,
+                              const double *mono, bool estimated, gr_orbit_point_t *out, gr_error_t *err);
+
 typedef enum { GR_BIF_FOLD = 0, GR_BIF_PERIOD_DOUBLING = 1, GR_BIF_NEIMARK_SACKER = 2 } gr_bif_type;
 
 const char *gr_bif_type_name(gr_bif_type type); /* "fold", "period-doubling", "neimark-sacker" */

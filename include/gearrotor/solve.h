@@ -68,6 +68,9 @@ typedef struct {
    * as without guards. NULL or 0 = none; the other methods ignore the guards. */
   size_t n_guards;
   void (*guard)(void *ctx, double t, const double *x, const double *v, double *g);
+  /* Optional constant part of the force (n entries), added to force's: gravity and the torques, whose
+   * M^-1 is then taken once, not at every step (force's own output stays sparse). NULL = none. */
+  const double *f_const;
 } gr_ode2_t;
 
 /* Called at every output time with the state there; return nonzero to stop (GR_E_INTERNAL is

@@ -575,6 +575,37 @@ static gr_status shoot_sub(gr__orbit_ws_t *w, double p, double *y, gr_orbit_poin
   return st == GR_E_NOMEM ? GR_E_NOMEM : GR_OK;
 }
 
+gr_status gr_orbit_point_make(const gr_orbit_problem_t *pb, size_t periods, double p, const double *y,
+                              const double *mono, bool estimated, gr_orbit_point_t *out, gr_error_t *err) {
+  memset(out, 0, sizeof *out);
+  const size_t n = pb->n;
+  out->p = p;
+  out->periods = periods ? periods : 1;
+  out->n = n;
+  out->n_probes = pb->n_probes;
+  out->residual = NAN;
+  out->mono_estimated = estimated;
+  if (!(out->y = gr_calloc(n, sizeof(double), err)) || !(out->mu_re = gr_calloc(n, sizeof(double), err)) ||
+      !(out->mu_im = gr_calloc(n, sizeof(double), err)) ||
+      !(out->mono = gr_calloc(n * n, sizeof(double), err)) ||
+      (out->n_probes && !(out->probes = gr_calloc(out->n_probes, sizeof(double), err)))) {
+    gr_orbit_point_free(out);
+    return GR_E_NOMEM;
+  }
+  memcpy(out->y, y, n * sizeof *y);
+  memcpy(out->mono, mono, n * n * sizeof *mono);
+  gr_status st = gr_orbit_floquet(n, mono, out->mu_re, out->mu_im, err);
+  if (st == GR_OK && out->n_probes)
+    st = pb->probe(pb->ctx, p, y, out->probes, err);
+  if (st != GR_OK) {
+    gr_orbit_point_free(out);
+    return st;
+  }
+  out->max_abs_mu = hypot(out->mu_re[0], out->mu_im[0]);
+  out->stable = out->max_abs_mu < 1;
+  return GR_OK;
+}
+
 gr_status gr_orbit_shoot(const gr_orbit_problem_t *pb, size_t periods, double p, const double *y_guess,
                          const gr_orbit_newton_t *newton, gr_orbit_point_t *out, gr_error_t *err) {
   memset(out, 0, sizeof *out);

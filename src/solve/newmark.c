@@ -181,6 +181,9 @@ gr_status gr__newmark(gr__ode_t *ode, const gr_solver_options_t *opt, double t0,
             for (size_t i = 0; i < n; ++i)
               r[i] = -b[i];
           }
+          if (sys->f_const)
+            for (size_t i = 0; i < n; ++i)
+              r[i] -= sys->f_const[i];
           cblas_dgemv(CblasColMajor, CblasNoTrans, (int)n, (int)n, 1.0, w.K0, (int)n, xn, 1, 1.0, r, 1);
           bool tangent_now = has_tangent && gr__ode_tangent(ode, t1, xn, vn);
           bool refactor = !w.factored;

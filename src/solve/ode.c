@@ -36,7 +36,7 @@ void gr__stats_step(gr_solve_stats_t *stats, double h) {
 void gr__ode_free(gr__ode_t *ode) {
   if (!ode)
     return;
-  GR_FREE_ALL(ode->A, ode->Minv, ode->A_split, ode->A_imp, ode->f, ode->Kt, ode->Ct);
+  GR_FREE_ALL(ode->A, ode->Minv, ode->A_split, ode->A_imp, ode->f, ode->a_const, ode->nz, ode->Kt, ode->Ct);
   memset(ode, 0, sizeof *ode);
 }
 
@@ -48,12 +48,13 @@ gr_status gr__ode_init(gr__ode_t *ode, const gr_ode2_t *sys, gr_error_t *err) {
   ode->A = gr_calloc(2 * n * n, sizeof(double), err);
   ode->Minv = gr_calloc(n * n, sizeof(double), err);
   ode->f = gr_calloc(n, sizeof(double), err);
+  ode->nz = gr_calloc(n, sizeof(size_t), err);
   double *L = gr_calloc(n * n, sizeof(double), err);
   if (sys->tangent) {
     ode->Kt = gr_calloc(n * n, sizeof(double), err);
     ode->Ct = gr_calloc(n * n, sizeof(double), err);
   }
-  if (!ode->A || !ode->Minv || !ode->f || !L || (sys->tangent && (!ode->Kt || !ode->Ct))) {
+  if (!ode->A || !ode->Minv || !ode->f || !ode->nz || !L || (sys->tangent && (!ode->Kt || !ode->Ct))) {
     free(L);
     gr__ode_free(ode);
     return GR_E_NOMEM;
@@ -86,6 +87,13 @@ gr_status gr__ode_init(gr__ode_t *ode, const gr_ode2_t *sys, gr_error_t *err) {
   }
   for (size_t i = 0; i < 2 * n * n; ++i)
     ode->A[i] = -ode->A[i];
+  if (sys->f_const) {
+    if (!(ode->a_const = gr_calloc(n, sizeof(double), err))) {
+      gr__ode_free(ode);
+      return GR_E_NOMEM;
+    }
+    gr_ode_gemv(n, n, 1.0, ode->Minv, n, sys->f_const, 0.0, ode->a_const);
+  }
   if (sys->K_split || sys->C_split) {
     ode->A_split = gr_calloc(2 * n * n, sizeof(double), err);
     ode->A_imp = gr_calloc(2 * n * n, sizeof(double), err);
@@ -114,27 +122,31 @@ void gr__ode_rhs_linear(gr__ode_t *ode, const double *y, double *ydot) {
   ode->rhs_evals++;
 }
 
-/* out += M^-1 f. Gear-model forces are sparse (mesh, bearings, unbalance and torques touch a few
- * DOF), so when at most a quarter of f is non-zero the product runs over those columns only. */
+/* out += M^-1 (f + f_const). Gear-model forces are sparse (mesh, bearings and unbalance touch a few
+ * DOF; gravity and the torques, dense on a reduced model, come as f_const), so when at most half of f
+ * is non-zero the product runs over those columns only. */
 static void add_minv_f(const gr__ode_t *ode, const double *f, double *out) {
   size_t n = ode->n, nz = 0;
+  if (ode->a_const)
+    for (size_t i = 0; i < n; ++i)
+      out[i] += ode->a_const[i];
   for (size_t i = 0; i < n; ++i)
-    nz += f[i] != 0.0;
-  if (4 * nz > n) {
-    /* dsymv would read half the matrix but is slower than dgemv in OpenBLAS at these sizes. */
-    cblas_dgemv(CblasColMajor, CblasNoTrans, (int)n, (int)n, 1.0, ode->Minv, (int)n, f, 1, 1.0, out, 1);
-    return;
-  }
-  for (size_t j = 0; j < n; ++j)
-    if (f[j] != 0.0)
-      cblas_daxpy((int)n, f[j], ode->Minv + j * n, 1, out, 1);
+    if (f[i] != 0.0)
+      ode->nz[nz++] = i;
+  if (2 * nz > n)
+    gr_ode_gemv(n, n, 1.0, ode->Minv, n, f, 1.0, out);
+  else
+    gr_ode_gemv_cols(n, ode->Minv, n, ode->nz, nz, f, out);
 }
 
 void gr__ode_rhs_force(gr__ode_t *ode, double t, const double *y, double *ydot) {
   size_t n = ode->n;
   memset(ydot, 0, 2 * n * sizeof(double));
-  if (!ode->sys->force)
+  if (!ode->sys->force) {
+    if (ode->a_const)
+      memcpy(ydot + n, ode->a_const, n * sizeof(double));
     return;
+  }
   ode->sys->force(ode->sys->ctx, t, y, y + n, ode->f);
   ode->rhs_evals++;
   add_minv_f(ode, ode->f, ydot + n);
@@ -147,11 +159,14 @@ void gr__ode_rhs(gr__ode_t *ode, double t, const double *y, double *ydot) {
   size_t n = ode->n;
   /* The whole right-hand side: the structural A, never the IMEX split A_imp. */
   memcpy(ydot, y + n, n * sizeof(double));
-  cblas_dgemv(CblasColMajor, CblasNoTrans, (int)n, (int)(2 * n), 1.0, ode->A, (int)n, y, 1, 0.0, ydot + n, 1);
+  gr_ode_gemv(n, 2 * n, 1.0, ode->A, n, y, 0.0, ydot + n);
   ode->rhs_evals++;
   if (ode->sys->force) {
     ode->sys->force(ode->sys->ctx, t, y, y + n, ode->f);
     add_minv_f(ode, ode->f, ydot + n);
+  } else if (ode->a_const) {
+    for (size_t i = 0; i < n; ++i)
+      ydot[n + i] += ode->a_const[i];
   }
 }
 

@@ -349,7 +349,7 @@ gr_status gr_simulate(const gr_system_t *sys, const gr_model_t *model, const gr_
   } else {
     st = gr_probes_default(sys, model, &out->probes, &out->n_probes, err);
   }
-  double *C = NULL, *t_out = NULL, *K_split = NULL, *C_split = NULL, *q = NULL;
+  double *C = NULL, *t_out = NULL, *K_split = NULL, *C_split = NULL, *q = NULL, *f_const = NULL;
   gr_forces_t *forces = NULL;
   if (st != GR_OK)
     goto fail;
@@ -370,9 +370,20 @@ gr_status gr_simulate(const gr_system_t *sys, const gr_model_t *model, const gr_
     st = GR_E_NOMEM;
     goto fail;
   }
-  st = gr_forces_create(wm, req->speed, &req->forces, &forces, err);
+  /* Gravity and the torques enter as the system's constant force, whose M^-1 is taken once: on a
+   * reduced model they are dense, and with them every step would multiply all of M^-1. */
+  gr_forces_options_t varying = req->forces;
+  varying.gravity = varying.torques = false;
+  st = gr_forces_create(wm, req->speed, &varying, &forces, err);
   if (st != GR_OK)
     goto fail;
+  if (!(f_const = gr_calloc(nw, sizeof *f_const, err))) {
+    st = GR_E_NOMEM;
+    goto fail;
+  }
+  for (size_t i = 0; i < nw; ++i)
+    f_const[i] = (req->forces.gravity && wm->f_gravity ? wm->f_gravity[i] : 0) +
+                 (req->forces.torques && wm->f_torque ? wm->f_torque[i] : 0);
   for (size_t i = 0; i < nw * nw; ++i) {
     C[i] = wm->C_struct[i] + req->speed * wm->G[i];
     /* The linearised mesh and bearing terms: what the IMEX solver may treat implicitly. */
@@ -432,7 +443,8 @@ gr_status gr_simulate(const gr_system_t *sys, const gr_model_t *model, const gr_
                          .K_split = K_split,
                          .C_split = C_split,
                          .n_guards = n_guards,
-                         .guard = n_guards ? eval_guard : NULL};
+                         .guard = n_guards ? eval_guard : NULL,
+                         .f_const = f_const};
   if (req->stability_only) {
     free(t_tr);
     free(tr_rows);
@@ -506,12 +518,12 @@ gr_status gr_simulate(const gr_system_t *sys, const gr_model_t *model, const gr_
 done:
   gr_forces_free(forces);
   gr_reduced_free(owned);
-  GR_FREE_ALL(C, K_split, C_split, t_out, q);
+  GR_FREE_ALL(C, K_split, C_split, t_out, q, f_const);
   return GR_OK;
 fail:
   gr_forces_free(forces);
   gr_reduced_free(owned);
-  GR_FREE_ALL(C, K_split, C_split, t_out, q);
+  GR_FREE_ALL(C, K_split, C_split, t_out, q, f_const);
   gr_simulation_free(out);
   return st;
 }

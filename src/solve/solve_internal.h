@@ -26,6 +26,8 @@ typedef struct {
   double *A_split; /* n x 2n: -M^-1 [K_split | C_split], or NULL without a split */
   double *A_imp;   /* n x 2n: A + A_split, the IMEX implicit part, or NULL */
   double *f;       /* n: force work vector */
+  double *a_const; /* n: M^-1 f_const (gr_ode2_t.f_const), or NULL */
+  size_t *nz;      /* n: work list of the force's non-zero entries */
   double *Kt;      /* n x n tangent work (NULL without a tangent callback) */
   double *Ct;      /* n x n */
   long rhs_evals;

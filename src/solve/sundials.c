@@ -213,7 +213,8 @@ gr_status gr__sundials(gr__ode_t *ode, const gr_solver_options_t *opt, double t0
       fails |= ARKStepSetLinearSolutionScaling(mem, SUNFALSE);
     } else {
       /* Without a force the explicit part is zero: run the implicit tables alone. */
-      mem = ARKStepCreate(ode->sys->force ? rhs_explicit : NULL, rhs_implicit, t0, y, sunctx);
+      mem = ARKStepCreate(ode->sys->force || ode->sys->f_const ? rhs_explicit : NULL, rhs_implicit, t0, y,
+                          sunctx);
       if (!mem)
         break;
       fails |= ARKStepSetLinearSolver(mem, LS, A);

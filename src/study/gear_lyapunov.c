@@ -59,11 +59,23 @@ gr_status gr__gl_rhs(double t, const double *y, double *dy, void *vctx) {
   for (size_t i = 0; i < n; ++i)
     c->w[i] = c->s * u[i];
   gr_forces_eval(c->forces, t, x, c->w, c->f);
-  cblas_dgemv(CblasColMajor, CblasNoTrans, (int)n, (int)n, -1.0, c->C, (int)n, c->w, 1, 1.0, c->f, 1);
-  cblas_dgemv(CblasColMajor, CblasNoTrans, (int)n, (int)n, -1.0, c->model->K_struct, (int)n, x, 1, 1.0, c->f,
-              1);
-  cblas_dgemv(CblasColMajor, CblasNoTrans, (int)n, (int)n, 1.0 / c->s, c->Minv, (int)n, c->f, 1, 0.0, dy + n,
-              1);
+  /* u' = (M^-1 (f + f_const) - A0 x - B0 s u) / s: the linear part as one product with [-A0 / s, -B0]
+   * on y, the constant load's part taken once (gr__gl_set_load), and f touching a few DOF. */
+  gr_ode_gemv(n, 2 * n, 1.0, c->AB, n, y, 0.0, dy + n);
+  double *a = dy + n;
+  if (c->a_const)
+    for (size_t i = 0; i < n; ++i)
+      a[i] += c->a_const[i];
+  size_t nz = 0;
+  for (size_t j = 0; j < n; ++j)
+    if (c->f[j] != 0.0) {
+      c->fcols[nz++] = j;
+      c->f[j] /= c->s;
+    }
+  if (2 * nz > n)
+    gr_ode_gemv(n, n, 1.0, c->Minv, n, c->f, 1.0, a);
+  else
+    gr_ode_gemv_cols(n, c->Minv, n, c->fcols, nz, c->f, a);
   memcpy(dy, c->w, n * sizeof *dy);
   /* -sigma R y with R = Phi (M Phi)^T, low rank. */
   for (size_t q = 0; q < c->n_rb; ++q) {
@@ -137,9 +149,16 @@ gr_status gr__gl_jac_prod(double t, const double *y, size_t k, const double *P, 
   return GR_OK;
 }
 
-/* The constant part of the Jacobian and the list of state-dependent columns. */
+/* The constant part of the Jacobian, the right-hand side's linear operator and the list of
+ * state-dependent columns. */
 void gr__gl_jac_template(gl_ctx_t *c) {
   const size_t n = c->n, N = 2 * n;
+  for (size_t i = 0; i < n * n; ++i) {
+    c->AB[i] = -c->A0[i] / c->s;
+    c->AB[n * n + i] = -c->B0[i];
+  }
+  if (c->f_const && c->a_const)
+    gr_ode_gemv(n, n, 1.0 / c->s, c->Minv, n, c->f_const, 0.0, c->a_const);
   double *J = c->J0;
   for (size_t j = 0; j < n; ++j)
     for (size_t i = 0; i < n; ++i) {
@@ -175,8 +194,27 @@ void gr__gl_guard(double t, const double *y, double *g, void *vctx) {
 }
 
 void gr__gl_ctx_free(gl_ctx_t *c) {
-  GR_FREE_ALL(c->Minv, c->A0, c->B0, c->C, c->R, c->Phi, c->MPhi, c->Kt, c->Ct, c->tmp, c->f, c->w, c->J0,
-              c->cols, c->MinvC, c->sub, c->prod, c->Jbuf, c->Tbuf);
+  GR_FREE_ALL(c->f_const, c->a_const, c->fcols, c->Minv, c->A0, c->B0, c->AB, c->C, c->R, c->Phi, c->MPhi,
+              c->Kt, c->Ct, c->tmp, c->f, c->w, c->J0, c->cols, c->MinvC, c->sub, c->prod, c->Jbuf, c->Tbuf);
+}
+
+gr_status gr__gl_set_load(gl_ctx_t *c, const gr_model_t *model, const gr_forces_options_t *opt,
+                          gr_error_t *err) {
+  const size_t n = c->n;
+  if (!c->f_const && !(c->f_const = gr_calloc(n, sizeof *c->f_const, err)))
+    return GR_E_NOMEM;
+  if (!c->a_const && !(c->a_const = gr_calloc(n, sizeof *c->a_const, err)))
+    return GR_E_NOMEM;
+  for (size_t i = 0; i < n; ++i)
+    c->f_const[i] = (opt->gravity && model->f_gravity ? model->f_gravity[i] : 0) +
+                    (opt->torques && model->f_torque ? model->f_torque[i] : 0);
+  return GR_OK;
+}
+
+gr_forces_options_t gr__gl_varying(const gr_forces_options_t *opt) {
+  gr_forces_options_t o = *opt;
+  o.gravity = o.torques = false;
+  return o;
 }
 
 static void eval_force(void *ctx, double t, const double *x, const double *v, double *out) {
@@ -295,6 +333,7 @@ gr_status gr__gl_build_ctx(const gr_model_t *model, const gr_forces_t *forces, d
   c->Minv = gr_calloc(nn, sizeof(double), err);
   c->A0 = gr_calloc(nn, sizeof(double), err);
   c->B0 = gr_calloc(nn, sizeof(double), err);
+  c->AB = gr_calloc(2 * nn, sizeof(double), err);
   c->C = gr_calloc(nn, sizeof(double), err);
   c->Kt = gr_calloc(nn, sizeof(double), err);
   c->Ct = gr_calloc(nn, sizeof(double), err);
@@ -303,13 +342,14 @@ gr_status gr__gl_build_ctx(const gr_model_t *model, const gr_forces_t *forces, d
   c->w = gr_calloc(n, sizeof(double), err);
   c->J0 = gr_calloc(4 * nn, sizeof(double), err);
   c->cols = gr_calloc(n, sizeof(size_t), err);
+  c->fcols = gr_calloc(n, sizeof(size_t), err);
   c->MinvC = gr_calloc(nn, sizeof(double), err);
   c->sub = gr_calloc(nn, sizeof(double), err);
   c->prod = gr_calloc(nn, sizeof(double), err);
   c->Jbuf = gr_calloc(4 * nn, sizeof(double), err);
   c->Tbuf = gr_calloc(2 * nn, sizeof(double), err);
-  if (!c->Minv || !c->A0 || !c->B0 || !c->C || !c->Kt || !c->Ct || !c->tmp || !c->f || !c->w || !c->J0 ||
-      !c->cols || !c->MinvC || !c->sub || !c->prod || !c->Jbuf || !c->Tbuf)
+  if (!c->Minv || !c->A0 || !c->B0 || !c->AB || !c->C || !c->Kt || !c->Ct || !c->tmp || !c->f || !c->w ||
+      !c->J0 || !c->cols || !c->fcols || !c->MinvC || !c->sub || !c->prod || !c->Jbuf || !c->Tbuf)
     return GR_E_NOMEM;
   for (size_t i = 0; i < nn; ++i)
     c->C[i] = model->C_struct[i] + speed * model->G[i];

@@ -13,12 +13,17 @@ typedef struct {
   double *Minv; /* n x n */
   double *A0;   /* M^-1 K_struct */
   double *B0;   /* M^-1 (C_struct + W G) */
-  double *C;    /* C_struct + W G */
-  double *R;    /* Phi Phi^T M (NULL: no deflation) */
+  double *AB;   /* n x 2n: [-A0 / s, -B0], the right-hand side's linear part on y (gr__gl_jac_template) */
+  /* The constant load (gravity, torques) when the forces object leaves it out (gr__gl_set_load), and
+   * M^-1 of it over s; NULL: forces carries it. */
+  double *f_const, *a_const;
+  double *C; /* C_struct + W G */
+  double *R; /* Phi Phi^T M (NULL: no deflation) */
   double sigma;
-  double s;     /* velocity scale: y = [x; v / s] */
-  double *J0;   /* 2n x 2n constant part of the Jacobian */
-  size_t *cols; /* DOF whose columns of Kt, Ct may be nonzero */
+  double s;      /* velocity scale: y = [x; v / s] */
+  double *J0;    /* 2n x 2n constant part of the Jacobian */
+  size_t *cols;  /* DOF whose columns of Kt, Ct may be nonzero */
+  size_t *fcols; /* n: work list of the force's non-zero entries (gr__gl_rhs) */
   size_t n_cols;
   double *Phi, *MPhi; /* rigid modes (n x n_rb, M-orthonormal) and M Phi, when deflating */
   size_t n_rb;
@@ -35,6 +40,13 @@ typedef struct {
 
 /* Calls c->progress when t has reached c->t_next, and sets the next time. */
 void gr__gl_progress(gr__gl_ctx_t *c, double t);
+
+/* The options of a forces object for the right-hand side: those given without gravity and the torques,
+ * which gr__gl_set_load then adds as a constant (their M^-1 once, not at every step). */
+gr_forces_options_t gr__gl_varying(const gr_forces_options_t *opt);
+/* The constant load of the model as opt selects it (before gr__gl_jac_template). */
+gr_status gr__gl_set_load(gr__gl_ctx_t *c, const gr_model_t *model, const gr_forces_options_t *opt,
+                          gr_error_t *err);
 
 /* Allocates the context and fills M^-1, C = C_struct + speed G and the constant blocks. */
 gr_status gr__gl_build_ctx(const gr_model_t *model, const gr_forces_t *forces, double speed, gr__gl_ctx_t *c,

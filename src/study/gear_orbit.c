@@ -6,6 +6,7 @@
 #include "gearrotor/solve.h"
 
 #include <cblas.h>
+#include <lapacke.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -128,8 +129,10 @@ static gr_status ensure(gr_gear_orbit_t *g, double p, gr_error_t *err) {
     return st;
   }
   size_t n_rb = 0;
-  if ((st = gr_forces_create(g->cur_model, g->speed, &g->o.forces, &g->forces, err)) != GR_OK ||
+  const gr_forces_options_t varying = gr__gl_varying(&g->o.forces);
+  if ((st = gr_forces_create(g->cur_model, g->speed, &varying, &g->forces, err)) != GR_OK ||
       (st = gr__gl_build_ctx(g->cur_model, g->forces, g->speed, &g->c, err)) != GR_OK ||
+      (st = gr__gl_set_load(&g->c, g->cur_model, &g->o.forces, err)) != GR_OK ||
       (st = gr__gl_rigid_projector(g->cur_model, g->c.C, true, &g->c, &n_rb, err)) != GR_OK) {
     release(g);
     return st;
@@ -156,12 +159,9 @@ static gr_status ensure(gr_gear_orbit_t *g, double p, gr_error_t *err) {
   return GR_OK;
 }
 
-/* The flow over `revs` driver revolutions from t = 0. */
-static gr_status flow_revs(gr_gear_orbit_t *g, double revs, double p, const double *y0, double *y1,
+/* The flow over `revs` driver revolutions from t0 (after ensure). */
+static gr_status flow_span(gr_gear_orbit_t *g, double t0, double revs, const double *y0, double *y1,
                            double *mono, gr_error_t *err) {
-  gr_status st = ensure(g, p, err);
-  if (st != GR_OK)
-    return st;
   const double T = revs * 2 * GR_PI / g->speed;
   const size_t steps = (size_t)ceil(T / g->o.h - 1e-9);
   const gr_ode_t ode = {.n = 2 * g->n_dof,
@@ -172,11 +172,18 @@ static gr_status flow_revs(gr_gear_orbit_t *g, double revs, double p, const doub
                         .n_guards = g->n_guards,
                         .ctx = &g->c};
   memcpy(y1, y0, 2 * g->n_dof * sizeof *y1);
-  st = gr_orbit_rk4_flow(&ode, 0, T, steps ? steps : 1, y1, mono, err);
+  gr_status st = gr_orbit_rk4_flow(&ode, t0, t0 + T, steps ? steps : 1, y1, mono, err);
   if (st != GR_OK)
     gr_error_add(err, st, "gear orbit: the flow failed at %.1f rpm (parameter %.9g)",
-                 g->speed * 60 / (2 * GR_PI), p);
+                 g->speed * 60 / (2 * GR_PI), g->p);
   return st;
+}
+
+/* The flow over `revs` driver revolutions from t = 0. */
+static gr_status flow_revs(gr_gear_orbit_t *g, double revs, double p, const double *y0, double *y1,
+                           double *mono, gr_error_t *err) {
+  gr_status st = ensure(g, p, err);
+  return st == GR_OK ? flow_span(g, 0, revs, y0, y1, mono, err) : st;
 }
 
 static gr_status flow(void *ctx, double p, const double *y0, double *y1, double *mono, gr_error_t *err) {
@@ -389,4 +396,293 @@ void gr_gear_orbit_physical(const gr_gear_orbit_t *g, const double *y, double *x
 
 const gr_reduced_t *gr_gear_orbit_reduced(const gr_gear_orbit_t *g) {
   return g->red;
+}
+
+/* ---- The orbit of an unbalanced machine from its balanced one ----
+ * Why: with unbalance on the wheel the forcing repeats only every 5 driver revolutions (200 mesh
+ * periods for 40 against 50 teeth), and every Newton step on that period is a flow of 5 revolutions
+ * (0.55 s at 3000 rpm on the reduced fine model), while the orbit is known to first order from flows
+ * of one mesh period. The unbalance is an additive force, small beside the mesh and bearing forces (a
+ * few N against hundreds), and the Jacobian along the orbit repeats with the mesh period. So:
+ *  1. the balanced machine's orbit y1 of one mesh period T (chord iterations on its monodromy Phi, one
+ *     flow of T each);
+ *  2. each unbalance of frequency w adds, over the k-th mesh period from y1, beta_k = Re(b e^{i w k T})
+ *     to first order (the response to the rotating force from phase 0, turned by the phase the force
+ *     has at k T): b is fitted to a few beta_k (least squares over 2J + 1 of them for J frequencies, at
+ *     mesh periods spaced to make the fit well conditioned);
+ *  3. the deviation d_k = y_k - y1 then obeys d_{k+1} = Phi d_k + beta_k, whose periodic solution is
+ *     d_k = Re(d e^{i w k T}) with (e^{i w T} I - Phi) d = b, so y(0) = y1 + sum Re(d) over the
+ *     frequencies. Its error is second order in the unbalance response and in Phi's change along the
+ *     orbit; the caller checks it on a true flow of the whole period (sweep_orbit.c). */
+
+/* Chord iterations for the balanced orbit, its tolerance (scaled max norm of the residual, 100 times
+ * inside shooting's 1e-9: these flows are one mesh period) and the contraction that triggers a fresh
+ * monodromy. */
+#define BAL_MAX_ITER    30
+#define BAL_TOL         1e-11
+#define BAL_CONTRACTION 0.3
+#define BAL_REFRESHES   2
+#define BAL_RUN_IN      4
+/* The fit is refused when its design matrix's smallest singular value is below this (the samples do
+ * not separate the frequencies: a frequency that is a whole multiple of the mesh frequency). */
+#define FIT_MIN_SV 0.2
+
+/* max_i |r_i| / scale_i */
+static double scaled_norm(const gr_gear_orbit_t *g, const double *r) {
+  double m = 0;
+  for (size_t i = 0; i < 2 * g->n_dof; ++i)
+    m = fmax(m, fabs(r[i]) / g->scale[i]);
+  return m;
+}
+
+/* Phi at y over one mesh period and the LU of Phi - I into lu (ipiv). */
+static gr_status balanced_jacobian(gr_gear_orbit_t *g, double sub_revs, const double *y, double *phi,
+                                   double *lu, lapack_int *ipiv, double *work, gr_error_t *err) {
+  const size_t N = 2 * g->n_dof;
+  gr_status st = flow_span(g, 0, sub_revs, y, work, phi, err);
+  if (st != GR_OK)
+    return st;
+  memcpy(lu, phi, N * N * sizeof *lu);
+  for (size_t i = 0; i < N; ++i)
+    lu[i + i * N] -= 1.0;
+  if (LAPACKE_dgetrf(LAPACK_COL_MAJOR, (lapack_int)N, (lapack_int)N, lu, (lapack_int)N, ipiv) != 0)
+    return gr_error_add(err, GR_E_NUMERIC, "gear orbit: the balanced orbit's monodromy minus I is singular");
+  return GR_OK;
+}
+
+/* The distinct |w| of the model's unbalances (rad/s), at most cap. */
+static size_t unbalance_frequencies(const gr_gear_orbit_t *g, double *w, size_t cap) {
+  const gr_model_t *m = g->cur_model;
+  size_t n = 0;
+  for (size_t u = 0; u < m->n_unbalance; ++u) {
+    const double f = fabs(m->unbalance[u].spin_ratio) * g->speed;
+    bool seen = false;
+    for (size_t j = 0; j < n; ++j)
+      seen = seen || fabs(w[j] - f) <= 1e-9 * f;
+    if (!seen && n < cap && f > 0)
+      w[n++] = f;
+  }
+  return n;
+}
+
+/* X (m x 2J, column-major): X[s, 2j] = cos(w_j k_s T), X[s, 2j + 1] = -sin(w_j k_s T). */
+static void design(const double *w, size_t J, double T, const size_t *k, size_t m, double *X) {
+  for (size_t j = 0; j < J; ++j)
+    for (size_t s = 0; s < m; ++s) {
+      const double a = w[j] * (double)k[s] * T;
+      X[s + 2 * j * m] = cos(a);
+      X[s + (2 * j + 1) * m] = -sin(a);
+    }
+}
+
+/* Mesh periods k_s = s d (s < m) with d in [1, q) making X best conditioned (largest smallest singular
+ * value, relative to sqrt(m)); that value into *sv. */
+static void pick_samples(const double *w, size_t J, double T, size_t q, size_t m, size_t *k, double *sv) {
+  double X[2 * 8 * 17], S[16], best = -1;
+  size_t best_d = 1;
+  for (size_t d = 1; d < q; ++d) {
+    for (size_t s = 0; s < m; ++s)
+      k[s] = (s * d) % q;
+    design(w, J, T, k, m, X);
+    double U[1], VT[1], sup[16];
+    if (LAPACKE_dgesvd(LAPACK_COL_MAJOR, 'N', 'N', (lapack_int)m, (lapack_int)(2 * J), X, (lapack_int)m, S, U,
+                       1, VT, 1, sup) != 0)
+      continue;
+    const double v = S[2 * J - 1] / sqrt((double)m);
+    if (v > best) {
+      best = v;
+      best_d = d;
+    }
+  }
+  for (size_t s = 0; s < m; ++s)
+    k[s] = (s * best_d) % q;
+  *sv = best;
+}
+
+/* M = Phi^q by repeated squaring (tmp, sq: N x N workspace). */
+static void matrix_power(size_t N, const double *phi, size_t q, double *M, double *sq, double *tmp) {
+  const int n = (int)N;
+  memcpy(sq, phi, N * N * sizeof *sq);
+  memset(M, 0, N * N * sizeof *M);
+  for (size_t i = 0; i < N; ++i)
+    M[i + i * N] = 1.0;
+  while (q) {
+    if (q & 1) {
+      cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, n, n, n, 1.0, sq, n, M, n, 0.0, tmp, n);
+      memcpy(M, tmp, N * N * sizeof *M);
+    }
+    q >>= 1;
+    if (q) {
+      cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, n, n, n, 1.0, sq, n, sq, n, 0.0, tmp, n);
+      memcpy(sq, tmp, N * N * sizeof *sq);
+    }
+  }
+}
+
+gr_status gr_gear_orbit_unbalance_guess(gr_gear_orbit_t *g, double p, const double *y_start, double *y_out,
+                                        double *mono, gr_gear_orbit_guess_t *info, gr_error_t *err) {
+  memset(info, 0, sizeof *info);
+  gr_status st = ensure(g, p, err);
+  if (st != GR_OK)
+    return st;
+  const size_t q = g->pb.sub_periods, N = 2 * g->n_dof;
+  if (q < 2 || !g->pb.sub_flow)
+    return gr_error_add(err, GR_E_INPUT, "gear orbit: the forcing has no sub-period to build the guess from");
+  double w[8];
+  const size_t J = unbalance_frequencies(g, w, 8);
+  if (J == 0)
+    return gr_error_add(err, GR_E_INPUT, "gear orbit: no unbalance makes the long forcing period");
+  const size_t m = 2 * J + 1;
+  const double sub_revs = g->period_revs / (double)q, T = sub_revs * 2 * GR_PI / g->speed;
+  gr_forces_options_t bo = gr__gl_varying(&g->o.forces);
+  bo.unbalance = false;
+  gr_forces_t *balanced = NULL;
+  double *phi = gr_calloc(N * N, sizeof *phi, err), *lu = gr_calloc(N * N, sizeof *lu, err),
+         *tmp = gr_calloc(N * N, sizeof *tmp, err), *y = gr_calloc(N, sizeof *y, err),
+         *y1 = gr_calloc(N, sizeof *y1, err), *r = gr_calloc(N, sizeof *r, err),
+         *B = gr_calloc(m * N, sizeof *B, err);
+  lapack_complex_double *Z = gr_calloc(N * N, sizeof *Z, err), *d = gr_calloc(N, sizeof *d, err);
+  lapack_int *ipiv = gr_calloc(N, sizeof *ipiv, err);
+  if (!phi || !lu || !tmp || !y || !y1 || !r || !B || !Z || !d || !ipiv) {
+    st = GR_E_NOMEM;
+    goto done;
+  }
+  if ((st = gr_forces_create(g->cur_model, g->speed, &bo, &balanced, err)) != GR_OK)
+    goto done;
+  /* 1. The balanced orbit: the flows see the forces without unbalance. A few mesh periods of plain
+   * flow first, which the fast modes do not outlive: the monodromy is then taken nearer the orbit, and
+   * the state scales measure a motion (a static start has none). */
+  g->c.forces = balanced;
+  memcpy(y, y_start, N * sizeof *y);
+  for (size_t k = 0; k < BAL_RUN_IN && st == GR_OK; ++k) {
+    st = flow_span(g, 0, sub_revs, y, y1, NULL, err);
+    memcpy(y, y1, N * sizeof *y);
+    ++info->flows;
+  }
+  if (st == GR_OK) {
+    set_scales(g, y);
+    st = balanced_jacobian(g, sub_revs, y, phi, lu, ipiv, tmp, err);
+  }
+  info->monodromies = 1;
+  double prev = INFINITY;
+  bool converged = false;
+  for (size_t it = 0; st == GR_OK && it < BAL_MAX_ITER; ++it) {
+    if ((st = flow_span(g, 0, sub_revs, y, y1, NULL, err)) != GR_OK)
+      break;
+    ++info->flows;
+    for (size_t i = 0; i < N; ++i)
+      r[i] = y[i] - y1[i]; /* -R(y) */
+    const double res = scaled_norm(g, r);
+    info->residual = res;
+    if (!isfinite(res)) {
+      st = gr_error_add(err, GR_E_NUMERIC, "gear orbit: the balanced orbit's chord iterations diverged");
+      break;
+    }
+    if (res <= BAL_TOL) {
+      converged = true;
+      break;
+    }
+    if (res > BAL_CONTRACTION * prev) {
+      if (info->monodromies > BAL_REFRESHES) {
+        st = gr_error_add(
+            err, GR_E_NUMERIC,
+            "gear orbit: the balanced orbit's chord iterations stall (residual %.3g after %.3g)", res, prev);
+        break;
+      }
+      if ((st = balanced_jacobian(g, sub_revs, y, phi, lu, ipiv, tmp, err)) != GR_OK)
+        break;
+      ++info->monodromies;
+    }
+    prev = res;
+    LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', (lapack_int)N, 1, lu, (lapack_int)N, ipiv, r, (lapack_int)N);
+    for (size_t i = 0; i < N; ++i)
+      y[i] += r[i];
+    ++info->iterations;
+  }
+  g->c.forces = g->forces;
+  if (st == GR_OK && !converged)
+    st = gr_error_add(err, GR_E_NUMERIC, "gear orbit: the balanced orbit did not converge (residual %.3g)",
+                      info->residual);
+  if (st != GR_OK)
+    goto done;
+  /* 2. What each mesh period adds from y (the balanced orbit), fitted to Re(b_j e^{i w_j k T}). */
+  size_t k[17];
+  double X[2 * 8 * 17];
+  pick_samples(w, J, T, q, m, k, &info->fit_sv);
+  if (!(info->fit_sv >= FIT_MIN_SV)) {
+    st = gr_error_add(err, GR_E_NUMERIC,
+                      "gear orbit: the unbalance frequencies are not separated by mesh-period samples "
+                      "(conditioning %.3g)",
+                      info->fit_sv);
+    goto done;
+  }
+  for (size_t s = 0; s < m && st == GR_OK; ++s) {
+    if ((st = flow_span(g, (double)k[s] * T, sub_revs, y, y1, NULL, err)) != GR_OK)
+      break;
+    ++info->flows;
+    for (size_t i = 0; i < N; ++i)
+      B[s + i * m] = y1[i] - y[i];
+  }
+  if (st != GR_OK)
+    goto done;
+  design(w, J, T, k, m, X);
+  if (LAPACKE_dgels(LAPACK_COL_MAJOR, 'N', (lapack_int)m, (lapack_int)(2 * J), (lapack_int)N, X,
+                    (lapack_int)m, B, (lapack_int)m) != 0) {
+    st = gr_error_add(err, GR_E_NUMERIC, "gear orbit: the fit of the unbalance response failed");
+    goto done;
+  }
+  /* 3. The periodic solution of d_{k+1} = Phi d_k + Re(b e^{i w k T}), frequency by frequency. */
+  memcpy(y_out, y, N * sizeof *y_out);
+  for (size_t j = 0; j < J; ++j) {
+    const double c = cos(w[j] * T), sn = sin(w[j] * T);
+    for (size_t i = 0; i < N * N; ++i)
+      Z[i] = lapack_make_complex_double(-phi[i], 0.0);
+    for (size_t i = 0; i < N; ++i) {
+      Z[i + i * N] = lapack_make_complex_double(c - phi[i + i * N], sn);
+      d[i] = lapack_make_complex_double(B[2 * j + i * m], B[2 * j + 1 + i * m]);
+    }
+    if (LAPACKE_zgesv(LAPACK_COL_MAJOR, (lapack_int)N, 1, Z, (lapack_int)N, ipiv, d, (lapack_int)N) != 0) {
+      st = gr_error_add(err, GR_E_NUMERIC, "gear orbit: e^(i w T) is a multiplier of the balanced orbit");
+      goto done;
+    }
+    for (size_t i = 0; i < N; ++i)
+      y_out[i] += lapack_complex_double_real(d[i]);
+  }
+  /* The period's monodromy estimated as Phi^q, as shooting estimates it (orbit.h). */
+  if (mono)
+    matrix_power(N, phi, q, mono, lu, tmp);
+done:
+  g->c.forces = g->forces;
+  gr_forces_free(balanced);
+  GR_FREE_ALL(phi, lu, tmp, y, y1, r, B, Z, d, ipiv);
+  return st;
+}
+
+void gr_gear_orbit_project(const gr_gear_orbit_t *g, const double *x, const double *v, double *y) {
+  const size_t n = g->n_dof;
+  if (g->red) {
+    gr_reduced_project(g->red, x, y);
+    gr_reduced_project(g->red, v, y + n);
+  } else {
+    memcpy(y, x, n * sizeof *y);
+    memcpy(y + n, v, n * sizeof *y);
+  }
+  for (size_t i = 0; i < n; ++i)
+    y[n + i] /= g->s0;
+}
+
+gr_status gr_gear_orbit_static(gr_gear_orbit_t *g, double p, double *y, gr_error_t *err) {
+  gr_status st = ensure(g, p, err);
+  if (st != GR_OK)
+    return st;
+  const gr_model_t *full = g->built ? &g->cmodel : g->model;
+  double *x = gr_calloc(full->n_dof, sizeof *x, err), *v = gr_calloc(full->n_dof, sizeof *v, err);
+  if (!x || !v) {
+    GR_FREE_ALL(x, v);
+    return GR_E_NOMEM;
+  }
+  if ((st = gr_static_start(full, &g->o.forces, x, err)) == GR_OK)
+    to_orbit_state(g, x, v, y);
+  GR_FREE_ALL(x, v);
+  return st;
 }

@@ -13,6 +13,7 @@
 #include "sweep_internal.h"
 
 #include <cblas.h>
+#include <lapacke.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -33,6 +34,16 @@
 #define CHORD_ITERATIONS 24
 /* Revolutions of time response from the static equilibrium before the first shooting of a chunk. */
 #define START_REVS 2.0
+/* A guessed orbit (guess_orbit) whose estimated max |mu| is this near 1 is shot instead: the estimate
+ * does not decide its stability there (as shooting's own sub-period estimate, shoot.c). */
+#define GUESS_MU_MARGIN 0.02
+/* A guessed orbit stands when the record integrated from it closes on its period so nearly that the
+ * orbit it predicts, to first order, differs from the guess by at most this fraction of the probe's
+ * peak-to-peak (at the record's start and end; 100 times inside RESIDUAL: the start's estimate was
+ * within a factor 5 of the records' largest difference at 2000, 3000 and 8000 rpm, 20 um of unbalance,
+ * fine model), and the state at the record's end by this fraction of the motion's size. */
+#define GUESS_PROBE 1e-5
+#define GUESS_STATE 1e-3
 
 const char *gr_sweep_method_name(gr_sweep_method method) {
   return method == GR_SWEEP_METHOD_SIMULATE ? "simulate" : "auto";
@@ -129,30 +140,84 @@ static uint64_t basis_of(const gr_gear_orbit_t *g) {
   return h ? h : 1;
 }
 
-/* Shoots the orbit from (x, v), or from a short time response when x is NULL. On GR_OK *taken says
- * whether the orbit is the point's steady state; why names the reason when it is not. */
-static gr_status shoot(gr_gear_orbit_t *g, double speed, const double *x, const double *v, size_t periods,
-                       const gr__orbit_memo_t *memo, double transient_periods, gr_orbit_point_t *orbit,
-                       bool *taken, double *probe_left, char *why, size_t why_len, gr_error_t *err) {
-  const size_t n = gr_gear_orbit_problem(g)->n;
-  double *y = gr_calloc(n, sizeof *y, err);
-  if (!y)
+/* The orbit of a forcing period made long by unbalance, from the balanced orbit and its first-order
+ * unbalance response (gr_gear_orbit_unbalance_guess): flows of one mesh period instead of Newton steps
+ * of the whole period. *guessed says whether it is usable, i.e. its estimated multipliers decide the
+ * stability (as shooting's sub-period estimate, shoot.c); then *orbit is it, still to be checked on the
+ * period (check_guess). Otherwise y_guess gets the best start for Newton. Only GR_E_NOMEM, and
+ * failures of the problem's probe, are returned. */
+static gr_status guess_orbit(gr_gear_orbit_t *g, double speed, const double *y_start, gr_orbit_point_t *orbit,
+                             bool *guessed, double *y_guess, gr_error_t *err) {
+  const gr_orbit_problem_t *pb = gr_gear_orbit_problem(g);
+  const size_t n = pb->n;
+  *guessed = false;
+  memcpy(y_guess, y_start, n * sizeof *y_guess);
+  double *mono = gr_calloc(n * n, sizeof *mono, err);
+  if (!mono)
     return GR_E_NOMEM;
-  gr_status st =
-      x ? gr_gear_orbit_state_of(g, speed, x, v, y, err) : gr_gear_orbit_start(g, speed, START_REVS, y, err);
+  gr_error_t quiet; /* the reasons of a fallback are not errors of the point */
+  gr_error_init(&quiet);
+  gr_gear_orbit_guess_t info;
+  gr_status st = gr_gear_orbit_unbalance_guess(g, speed, y_start, y_guess, mono, &info, &quiet);
+  if (st == GR_OK && (st = gr_orbit_point_make(pb, 1, speed, y_guess, mono, true, orbit, err)) == GR_OK) {
+    orbit->iterations = info.iterations;
+    *guessed = fabs(orbit->max_abs_mu - 1.0) > GUESS_MU_MARGIN;
+    if (!*guessed)
+      gr_orbit_point_free(orbit);
+  } else if (st != GR_E_NOMEM) {
+    memcpy(y_guess, y_start, n * sizeof *y_guess);
+    st = GR_OK;
+  }
+  free(mono);
+  return st;
+}
+
+/* Shoots the orbit from (x, v), or from a short time response when x is NULL (a forcing period made long
+ * by unbalance: from the static equilibrium, where the simulation starts, and the guess of guess_orbit,
+ * *guessed then set). On GR_OK *taken says whether the orbit is the point's steady state; why names the
+ * reason when it is not. transient_periods is what the simulation would integrate after the short time
+ * response, static_periods after the static equilibrium. */
+static gr_status shoot(gr_gear_orbit_t *g, double speed, const double *x, const double *v, size_t periods,
+                       const gr__orbit_memo_t *memo, double transient_periods, double static_periods,
+                       gr_orbit_point_t *orbit, bool *guessed, bool *taken, double *probe_left, char *why,
+                       size_t why_len, gr_error_t *err) {
+  const gr_orbit_problem_t *pb = gr_gear_orbit_problem(g);
+  const size_t n = pb->n;
+  *guessed = false;
+  double *y = gr_calloc(n, sizeof *y, err), *yg = gr_calloc(n, sizeof *yg, err);
+  if (!y || !yg) {
+    GR_FREE_ALL(y, yg);
+    return GR_E_NOMEM;
+  }
+  const bool long_period = pb->sub_periods > 1 && periods == 1;
+  gr_status st;
+  if (long_period) {
+    st = x ? gr_gear_orbit_state_of(g, speed, x, v, y, err) : gr_gear_orbit_static(g, speed, y, err);
+    if (!x)
+      transient_periods = static_periods;
+    if (st == GR_OK)
+      st = guess_orbit(g, speed, y, orbit, guessed, yg, err);
+  } else {
+    st = x ? gr_gear_orbit_state_of(g, speed, x, v, y, err)
+           : gr_gear_orbit_start(g, speed, START_REVS, y, err);
+    if (st == GR_OK)
+      memcpy(yg, y, n * sizeof *yg);
+  }
   if (st != GR_OK) {
-    free(y);
+    GR_FREE_ALL(y, yg);
     return st;
   }
-  const gr_orbit_problem_t *pb = gr_gear_orbit_problem(g);
-  const bool chord =
-      x && memo->mono && memo->n == n && memo->periods == periods && memo->basis == basis_of(g);
-  const gr_orbit_newton_t newton = {.tol = 1e-9,
-                                    .max_iter = chord ? CHORD_ITERATIONS
-                                                : x   ? CONTINUED_ITERATIONS
-                                                      : START_ITERATIONS,
-                                    .mono_guess = chord ? memo->mono : NULL};
-  st = gr_orbit_shoot(pb, periods, speed, y, &newton, orbit, err);
+  if (!*guessed) {
+    const bool chord =
+        x && memo->mono && memo->n == n && memo->periods == periods && memo->basis == basis_of(g);
+    const gr_orbit_newton_t newton = {.tol = 1e-9,
+                                      .max_iter = chord ? CHORD_ITERATIONS
+                                                  : x   ? CONTINUED_ITERATIONS
+                                                        : START_ITERATIONS,
+                                      .mono_guess = chord ? memo->mono : NULL};
+    st = gr_orbit_shoot(pb, periods, speed, yg, &newton, orbit, err);
+  }
+  free(yg);
   if (st != GR_OK) {
     free(y);
     return st;
@@ -192,6 +257,55 @@ static gr_status shoot(gr_gear_orbit_t *g, double speed, const double *x, const 
              "orbit max |mu| %.6f: the transient would leave %.2g of the motion (start at %.2g)",
              orbit->max_abs_mu, left, distance);
   return GR_OK;
+}
+
+/* Checks a guessed orbit (guess_orbit) on the record one integrated from it over its period: the record's
+ * end R away from its start, the orbit it predicts is y + delta with (I - M) delta = R (M the estimated
+ * monodromy), and the record then differs from that orbit's by delta at its start and M delta at its
+ * end. *ok when both are within GUESS_PROBE of the probe's peak-to-peak pp and M delta within
+ * GUESS_STATE of the motion; delta (n) is left for a correction, *frac gets the larger probe difference
+ * over pp. */
+static gr_status check_guess(gr_gear_orbit_t *g, double speed, const gr_orbit_point_t *orbit,
+                             const gr_simulation_t *one, double pp, double *delta, bool *ok, double *frac,
+                             gr_error_t *err) {
+  const gr_orbit_problem_t *pb = gr_gear_orbit_problem(g);
+  const size_t n = pb->n;
+  *ok = false;
+  double *A = gr_calloc(n * n, sizeof *A, err), *e = gr_calloc(n, sizeof *e, err),
+         *w = gr_calloc(n, sizeof *w, err);
+  lapack_int *ipiv = gr_calloc(n, sizeof *ipiv, err);
+  gr_status st = A && e && w && ipiv ? GR_OK : GR_E_NOMEM;
+  if (st == GR_OK) {
+    gr_gear_orbit_project(g, one->x_final, one->v_final, delta);
+    for (size_t i = 0; i < n; ++i)
+      delta[i] -= orbit->y[i];
+    for (size_t i = 0; i < n * n; ++i)
+      A[i] = (i % (n + 1) == 0 ? 1.0 : 0.0) - orbit->mono[i];
+    if (LAPACKE_dgesv(LAPACK_COL_MAJOR, (lapack_int)n, 1, A, (lapack_int)n, ipiv, delta, (lapack_int)n) != 0)
+      st = gr_error_add(err, GR_E_NUMERIC, "sweep orbit: 1 is a multiplier of the guessed orbit");
+  }
+  double p0 = 0, pd = 0, pe = 0, state = 0;
+  if (st == GR_OK) {
+    cblas_dgemv(CblasColMajor, CblasNoTrans, (int)n, (int)n, 1.0, orbit->mono, (int)n, delta, 1, 0.0, e, 1);
+    for (size_t i = 0; i < n; ++i) {
+      state = fmax(state, fabs(e[i]) / pb->scale[i]);
+      w[i] = orbit->y[i] + delta[i];
+    }
+    st = pb->probe(pb->ctx, speed, orbit->y, &p0, err);
+    if (st == GR_OK)
+      st = pb->probe(pb->ctx, speed, w, &pd, err);
+    for (size_t i = 0; i < n; ++i)
+      w[i] = orbit->y[i] + e[i];
+    if (st == GR_OK)
+      st = pb->probe(pb->ctx, speed, w, &pe, err);
+  }
+  if (st == GR_OK) {
+    const double d = fmax(fabs(pd - p0), fabs(pe - p0));
+    *frac = pp > 0 ? d / pp : INFINITY;
+    *ok = d <= GUESS_PROBE * pp && state <= GUESS_STATE;
+  }
+  GR_FREE_ALL(A, e, w, ipiv);
+  return st;
 }
 
 /* Samples of the record's cycle: the fewest samples (1/spr revolution each) that hold a whole number of
@@ -279,6 +393,8 @@ gr_status gr__sweep_orbit_point(const gr_study_t *study, const gr_model_t *model
   const double least = st == GR_OK ? gr_gear_orbit_period_revs(g) : 1;
   /* The rest of the transient after the start: all of it, or what follows the short time response. */
   const double transient_periods = fmax(sr->transient_revs - (sr->x0 ? 0.0 : START_REVS), 1.0) / least;
+  const double static_periods = fmax(sr->transient_revs, 1.0) / least;
+  bool guessed = false;
   char why[160] = "";
   /* The period the last point had first; a period-1 orbit that doubles, or a doubled one that is
    * gone, is tried with the other. */
@@ -293,8 +409,8 @@ gr_status gr__sweep_orbit_point(const gr_study_t *study, const gr_model_t *model
      * static equilibrium has already left it for the attracting orbit of two mesh periods. */
     const bool fresh = tries > 0;
     st = shoot(g, sr->speed, fresh ? NULL : sr->x0, sr->v0, n_per, memo,
-               fresh ? fmax(sr->transient_revs - START_REVS, 1.0) / least : transient_periods, &orbit, taken,
-               &probe_left, why, sizeof why, &err);
+               fresh ? fmax(sr->transient_revs - START_REVS, 1.0) / least : transient_periods, static_periods,
+               &orbit, &guessed, taken, &probe_left, why, sizeof why, &err);
     if (st == GR_OK)
       st = remember(memo, g, &orbit, &err);
     const bool other = st == GR_OK ? (!*taken && (n_per == 2 || doubling(&orbit))) : (n_per == 2);
@@ -313,42 +429,84 @@ gr_status gr__sweep_orbit_point(const gr_study_t *study, const gr_model_t *model
   }
   gr_simulation_t one;
   memset(&one, 0, sizeof one);
-  double *x = NULL, *v = NULL;
+  double *x = NULL, *v = NULL, *delta = NULL;
+  /* A guessed orbit is checked on its record; one that does not close is corrected once by what the
+   * record says and recorded again, then left to Newton on the whole period. */
+  int corrections = 0;
+  double closure = NAN;
   if (st == GR_OK && *taken) {
     const size_t n_dof = model->n_dof;
     x = gr_calloc(n_dof, sizeof *x, &err);
     v = gr_calloc(n_dof, sizeof *v, &err);
-    if (!x || !v) {
+    delta = gr_calloc(gr_gear_orbit_problem(g)->n, sizeof *delta, &err);
+    if (!x || !v || !delta)
       st = GR_E_NOMEM;
-    } else {
-      gr_gear_orbit_physical(g, orbit.y, x, v);
-      gr_simulate_request_t r1 = *sr;
-      r1.x0 = x;
-      r1.v0 = v;
-      r1.transient_revs = 0;
-      r1.revs = (double)per / (double)spr;
-      /* Its cycle is integrated on the orbit's model and step. */
-      r1.full_model = gr_gear_orbit_reduced(g) == NULL;
-      r1.solver.kind = GR_SOLVER_RK4;
-      r1.solver.step = opt.h;
-      st = gr_simulate(sys, model, &r1, &one, &err);
-      double lo = INFINITY, hi = -INFINITY;
-      for (size_t k = 0; st == GR_OK && k < one.n_samples; ++k) {
-        lo = fmin(lo, one.values[k * one.n_probes]);
-        hi = fmax(hi, one.values[k * one.n_probes]);
-      }
-      if (st == GR_OK && !(probe_left <= RESIDUAL * (hi - lo))) {
-        *taken = false;
-        snprintf(why, sizeof why, "the transient would leave %.2g of the probe's peak-to-peak %.3g",
-                 probe_left / (hi - lo), hi - lo);
-      }
-      if (st == GR_OK && *taken)
-        st = repeat_cycle(&one, spr, per, sr->revs, out, &err);
-      gr_simulation_free(&one);
+  }
+  for (bool again = st == GR_OK && *taken; again;) {
+    again = false;
+    gr_gear_orbit_physical(g, orbit.y, x, v);
+    gr_simulate_request_t r1 = *sr;
+    r1.x0 = x;
+    r1.v0 = v;
+    r1.transient_revs = 0;
+    r1.revs = (double)per / (double)spr;
+    /* Its cycle is integrated on the orbit's model and step. */
+    r1.full_model = gr_gear_orbit_reduced(g) == NULL;
+    r1.solver.kind = GR_SOLVER_RK4;
+    r1.solver.step = opt.h;
+    st = gr_simulate(sys, model, &r1, &one, &err);
+    double lo = INFINITY, hi = -INFINITY;
+    for (size_t k = 0; st == GR_OK && k < one.n_samples; ++k) {
+      lo = fmin(lo, one.values[k * one.n_probes]);
+      hi = fmax(hi, one.values[k * one.n_probes]);
     }
+    bool closes = true;
+    if (st == GR_OK && guessed)
+      st = check_guess(g, sr->speed, &orbit, &one, hi - lo, delta, &closes, &closure, &err);
+    if (st == GR_OK && !closes) {
+      gr_simulation_free(&one);
+      const size_t n = gr_gear_orbit_problem(g)->n;
+      if (corrections++ == 0) {
+        for (size_t i = 0; i < n; ++i)
+          orbit.y[i] += delta[i];
+      } else {
+        /* Newton on the whole period from the corrected guess: exact, and slower. */
+        double *y0 = gr_calloc(n, sizeof *y0, &err);
+        st = y0 ? GR_OK : GR_E_NOMEM;
+        if (st == GR_OK) {
+          for (size_t i = 0; i < n; ++i)
+            y0[i] = orbit.y[i] + delta[i];
+          gr_orbit_point_free(&orbit);
+          const gr_orbit_newton_t newton = {.tol = 1e-9, .max_iter = CONTINUED_ITERATIONS};
+          st = gr_orbit_shoot(gr_gear_orbit_problem(g), 1, sr->speed, y0, &newton, &orbit, &err);
+          free(y0);
+        }
+        guessed = false;
+        if (st == GR_OK && !orbit.stable) {
+          *taken = false;
+          snprintf(why, sizeof why, "orbit max |mu| %.6f: unstable", orbit.max_abs_mu);
+        }
+      }
+      again = st == GR_OK && *taken;
+      continue;
+    }
+    if (st == GR_OK && !(probe_left <= RESIDUAL * (hi - lo))) {
+      *taken = false;
+      snprintf(why, sizeof why, "the transient would leave %.2g of the probe's peak-to-peak %.3g",
+               probe_left / (hi - lo), hi - lo);
+    }
+    if (st == GR_OK && *taken)
+      st = repeat_cycle(&one, spr, per, sr->revs, out, &err);
+    gr_simulation_free(&one);
   }
   *taken = *taken && st == GR_OK;
-  if (*taken) {
+  if (*taken && guessed) {
+    *strobe_period = cycle;
+    snprintf(note, note_len,
+             "orbit of 1 forcing period by shooting: max |mu| %.4f, balanced orbit + unbalance "
+             "response%s, closes to %.0e; record = its cycle repeated",
+             orbit.max_abs_mu, corrections ? " (corrected)" : "", closure);
+  } else if (*taken) {
     *strobe_period = cycle;
     snprintf(note, note_len,
              "orbit of %zu %s by shooting: max |mu| %.4f, %zu Newton steps; record = its cycle "
@@ -365,8 +523,7 @@ gr_status gr__sweep_orbit_point(const gr_study_t *study, const gr_model_t *model
   clock_gettime(CLOCK_MONOTONIC, &t1);
   if (*taken)
     out->wall_seconds = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
-  free(x);
-  free(v);
+  GR_FREE_ALL(x, v, delta);
   gr_orbit_point_free(&orbit);
   gr_gear_orbit_free(g);
   return st == GR_E_NOMEM ? GR_E_NOMEM : GR_OK;

@@ -11,6 +11,7 @@
 #include <cmocka.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "gearrotor/ode.h"
@@ -379,6 +380,57 @@ static void test_errors(void **state) {
   gr_ode_rk4_free(NULL);
 }
 
+/* gr_ode_gemv and gr_ode_gemv_cols against the plain sums, on sizes around the four-column passes and
+ * the vector width, with the alpha and beta cases the right-hand sides use. */
+static void test_gemv(void **state) {
+  (void)state;
+  static const size_t sizes[][2] = {{1, 1}, {3, 5}, {7, 4}, {74, 148}, {74, 74}, {13, 9}};
+  static const double coef[][2] = {{1.0, 0.0}, {1.0, 1.0}, {-0.5, 2.0}, {3.0, 0.0}};
+  for (size_t z = 0; z < sizeof sizes / sizeof sizes[0]; ++z) {
+    const size_t m = sizes[z][0], n = sizes[z][1], lda = m + 3;
+    double *A = malloc(lda * n * sizeof *A), *x = malloc(n * sizeof *x), *y = malloc(m * sizeof *y),
+           *ref = malloc(m * sizeof *ref);
+    size_t *cols = malloc(n * sizeof *cols);
+    for (size_t i = 0; i < lda * n; ++i)
+      A[i] = sin(0.37 * (double)i + 0.1);
+    for (size_t j = 0; j < n; ++j)
+      x[j] = cos(1.3 * (double)j) + 0.25;
+    for (size_t c = 0; c < sizeof coef / sizeof coef[0]; ++c) {
+      const double alpha = coef[c][0], beta = coef[c][1];
+      for (size_t i = 0; i < m; ++i) {
+        y[i] = ref[i] = 0.5 - 0.1 * (double)i;
+        double s = 0;
+        for (size_t j = 0; j < n; ++j)
+          s += A[i + j * lda] * x[j];
+        ref[i] = alpha * s + (beta == 0.0 ? 0.0 : beta * ref[i]);
+      }
+      if (beta == 0.0)
+        for (size_t i = 0; i < m; ++i)
+          y[i] = NAN; /* beta 0 ignores y */
+      gr_ode_gemv(m, n, alpha, A, lda, x, beta, y);
+      for (size_t i = 0; i < m; ++i)
+        assert_true(fabs(y[i] - ref[i]) <= 1e-13 * (double)n);
+    }
+    /* Every third column: the others' x entries do not count. */
+    size_t nc = 0;
+    for (size_t j = 0; j < n; j += 3)
+      cols[nc++] = j;
+    for (size_t i = 0; i < m; ++i) {
+      y[i] = ref[i] = 1.0 + (double)i;
+      for (size_t k = 0; k < nc; ++k)
+        ref[i] += A[i + cols[k] * lda] * x[cols[k]];
+    }
+    gr_ode_gemv_cols(m, A, lda, cols, nc, x, y);
+    for (size_t i = 0; i < m; ++i)
+      assert_true(fabs(y[i] - ref[i]) <= 1e-13 * (double)n);
+    free(A);
+    free(x);
+    free(y);
+    free(ref);
+    free(cols);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_order_harmonic),
@@ -388,6 +440,7 @@ int main(void) {
       cmocka_unit_test(test_variational_switches),
       cmocka_unit_test(test_plain_bit_identical),
       cmocka_unit_test(test_errors),
+      cmocka_unit_test(test_gemv),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

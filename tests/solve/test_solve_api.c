@@ -348,6 +348,57 @@ static void test_max_steps(void **state) {
   assert_non_null(strstr(err.text, "max_steps"));
 }
 
+/* A constant part of the force given as gr_ode2_t.f_const (its M^-1 taken once) is the same equation as
+ * that part inside the force callback: every integrator gives the same state. */
+typedef struct {
+  const fx_linear_t *s;
+  const double *p; /* the constant load, or NULL */
+} const_load_t;
+
+static void harmonic_plus_load(void *ctx, double t, const double *x, const double *v, double *out) {
+  const const_load_t *c = ctx;
+  fx_harmonic_force((void *)c->s, t, x, v, out);
+  if (c->p)
+    for (size_t i = 0; i < c->s->n; ++i)
+      out[i] += c->p[i];
+}
+
+static void test_constant_force(void **state) {
+  (void)state;
+  fx_linear_t s;
+  const double m[3] = {1.0, 2.0, 1.5}, k[3] = {4e4, 3e4, 2e4};
+  fx_chain(&s, 3, m, k, 0.5, 1e-4);
+  s.F[0] = 10.0;
+  s.W = 37.0;
+  const double load[3] = {-9.81, 0.0, 5.0};
+  const_load_t inside = {&s, load}, apart = {&s, NULL};
+  gr_ode2_t a = fx_ode(&s), b = fx_ode(&s);
+  a.force = b.force = harmonic_plus_load;
+  a.ctx = &inside;
+  b.ctx = &apart;
+  b.f_const = load;
+  const double t_out[3] = {0.1, 0.2, 0.3};
+  for (size_t i = 0; i < N_ALL; ++i) {
+    gr_solver_options_t opt = gr_solver_options_default(ALL[i]);
+    opt.step = 1e-4;
+    opt.rtol = 1e-10;
+    opt.atol = 1e-14;
+    double xa[3] = {0}, va[3] = {0}, xb[3] = {0}, vb[3] = {0};
+    gr_error_t err;
+    gr_error_init(&err);
+    assert_int_equal(gr_integrate(&a, &opt, 0.0, xa, va, t_out, 3, NULL, NULL, NULL, &err), GR_OK);
+    assert_int_equal(gr_integrate(&b, &opt, 0.0, xb, vb, t_out, 3, NULL, NULL, NULL, &err), GR_OK);
+    double scale = 0, d = 0;
+    for (size_t j = 0; j < 3; ++j) {
+      scale = fmax(scale, fabs(xa[j]));
+      d = fmax(d, fabs(xa[j] - xb[j]));
+    }
+    print_message("%s: constant load apart differs by %.3g of %.3g m\n", gr_solver_name(ALL[i]), d, scale);
+    assert_true(scale > 1e-5);
+    assert_true(d <= 1e-8 * scale);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_names),
@@ -360,6 +411,7 @@ int main(void) {
       cmocka_unit_test(test_non_finite),
       cmocka_unit_test(test_bad_input),
       cmocka_unit_test(test_max_steps),
+      cmocka_unit_test(test_constant_force),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -241,6 +241,69 @@ static void test_reduced_model_orbit(void **state) {
   gr_study_free(&study);
 }
 
+/* 20 um of unbalance on both gears (forcing period 5 revolutions, 200 mesh periods): the guess from the
+ * balanced orbit and its first-order unbalance response (flows of one mesh period, one monodromy) is
+ * the orbit Newton finds on the whole period, seen by the probe, to 1e-5 of its peak-to-peak, and the
+ * true flow of the period from it comes back to it; without unbalance there is nothing to guess. */
+static void test_unbalance_guess(void **state) {
+  (void)state;
+  gr_study_t study;
+  gr_model_t model;
+  load(&study, &model, 20e-6);
+  study.system.gears[0].eccentricity = 20e-6;
+  gr_model_free(&model);
+  gr_error_t err;
+  gr_error_init(&err);
+  assert_int_equal(gr_study_build_model(&study, &model, &err), GR_OK);
+  gr_gear_orbit_opts_t o = gr_gear_orbit_opts_default();
+  o.reduced = true;
+  gr_gear_orbit_t *g = NULL;
+  assert_int_equal(gr_gear_orbit_create(&study, &model, &o, &g, &err), GR_OK);
+  const gr_orbit_problem_t *pb = gr_gear_orbit_problem(g);
+  const size_t n = pb->n;
+  double *ys = calloc(n, sizeof *ys), *yg = calloc(n, sizeof *yg), *y1 = calloc(n, sizeof *y1),
+         *mono = calloc(n * n, sizeof *mono);
+  assert_int_equal(gr_gear_orbit_static(g, 3000 * RPM, ys, &err), GR_OK);
+  gr_gear_orbit_guess_t info;
+  assert_int_equal(gr_gear_orbit_unbalance_guess(g, 3000 * RPM, ys, yg, mono, &info, &err), GR_OK);
+  assert_int_equal(info.monodromies, 1);
+  assert_true(info.residual <= 1e-11);
+  gr_orbit_point_t pt;
+  assert_int_equal(gr_orbit_shoot(pb, 1, 3000 * RPM, yg, NULL, &pt, &err), GR_OK);
+  double pg = 0, po = 0;
+  assert_int_equal(pb->probe(pb->ctx, 3000 * RPM, yg, &pg, &err), GR_OK);
+  assert_int_equal(pb->probe(pb->ctx, 3000 * RPM, pt.y, &po, &err), GR_OK);
+  /* The dte's peak-to-peak over the balanced orbit's mesh cycle is about 0.7 um at 3000 rpm. */
+  assert_int_equal(pb->flow(pb->ctx, 3000 * RPM, yg, y1, NULL, &err), GR_OK);
+  double back = 0;
+  for (size_t i = 0; i < n; ++i)
+    back = fmax(back, fabs(y1[i] - yg[i]) / pb->scale[i]);
+  gr_orbit_point_t est;
+  assert_int_equal(gr_orbit_point_make(pb, 1, 3000 * RPM, yg, mono, true, &est, &err), GR_OK);
+  printf("unbalance guess: %zu flows, probe %.3g m off the shot orbit, period's flow returns to %.3g "
+         "(scaled); max |mu| %.4f estimated, %.4f shot\n",
+         info.flows, fabs(pg - po), back, est.max_abs_mu, pt.max_abs_mu);
+  assert_true(fabs(pg - po) <= 1e-5 * 0.7e-6);
+  assert_true(back <= 1e-3);
+  assert_true(est.mono_estimated && est.stable);
+  assert_true(fabs(est.max_abs_mu - pt.max_abs_mu) <= 0.01);
+  gr_orbit_point_free(&est);
+  gr_orbit_point_free(&pt);
+  gr_gear_orbit_free(g);
+  gr_model_free(&model);
+  gr_study_free(&study);
+
+  load(&study, &model, 0);
+  assert_int_equal(gr_gear_orbit_create(&study, &model, &o, &g, &err), GR_OK);
+  gr_error_init(&err);
+  assert_int_equal(gr_gear_orbit_static(g, 3000 * RPM, ys, &err), GR_OK);
+  assert_int_equal(gr_gear_orbit_unbalance_guess(g, 3000 * RPM, ys, yg, NULL, &info, &err), GR_E_INPUT);
+  GR_FREE_ALL(ys, yg, y1, mono);
+  gr_gear_orbit_free(g);
+  gr_model_free(&model);
+  gr_study_free(&study);
+}
+
 /* Ball bearings: the forcing has no period, an explicit error. */
 static void test_ball_bearings_refused(void **state) {
   (void)state;
@@ -267,6 +330,7 @@ int main(void) {
       cmocka_unit_test(test_unbalance_orbit_from_subperiod_estimate),
       cmocka_unit_test(test_te_variant_period_doubling),
       cmocka_unit_test(test_reduced_model_orbit),
+      cmocka_unit_test(test_unbalance_guess),
       cmocka_unit_test(test_ball_bearings_refused),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

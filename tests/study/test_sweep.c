@@ -365,6 +365,42 @@ static void test_orbit_path_agrees_with_simulation(void **state) {
   gr_study_free(&study);
 }
 
+/* 20 um of unbalance on both gears: the forcing repeats every 5 revolutions, and the orbit comes from the
+ * balanced orbit and its unbalance response, checked on its record (docs/sweeps.md). The same label, and
+ * Poincare samples within 1e-3 of the peak-to-peak of what 200 simulated revolutions settle on, for a
+ * chunk's first point (from the static equilibrium) and a continued one. */
+static void test_unbalance_orbit_agrees_with_simulation(void **state) {
+  (void)state;
+  gr_study_t study;
+  gr_model_t model;
+  gr_error_t err;
+  gr_error_init(&err);
+  load_paper(&study, &model, 0);
+  gr_model_free(&model);
+  study.system.gears[0].eccentricity = 20e-6;
+  study.system.gears[1].eccentricity = 20e-6;
+  assert_int_equal(gr_study_build_model(&study, &model, &err), GR_OK);
+  gr_sweep_t fast, ref;
+  run_method(&study, &model, 3000, 3500, 500, GR_SWEEP_METHOD_AUTO, &fast);
+  run_method(&study, &model, 3000, 3500, 500, GR_SWEEP_METHOD_SIMULATE, &ref);
+  for (size_t k = 0; k < 2; ++k) {
+    const gr_sweep_point_t *f = &fast.points[k], *r = &ref.points[k];
+    print_message("%.0f rpm: auto %s | simulate %s\n", f->speed / RPM, f->evidence, r->evidence);
+    assert_true(f->from_orbit);
+    assert_non_null(strstr(f->evidence, "balanced orbit + unbalance response"));
+    assert_int_equal(f->label, GR_STATE_PERIODIC);
+    assert_int_equal(f->label, r->label);
+    assert_int_equal(f->period, r->period);
+    assert_int_equal(f->n_strobe, r->n_strobe);
+    for (size_t i = 0; i < f->n_strobe; ++i)
+      assert_true(fabs(f->strobe[i] - r->strobe[i]) <= 1e-3 * r->peak_to_peak);
+  }
+  gr_sweep_free(&fast);
+  gr_sweep_free(&ref);
+  gr_model_free(&model);
+  gr_study_free(&study);
+}
+
 /* With 10 um of transmission error the mesh cycle has doubled at 6000 rpm (a multiplier through -1
  * near 5320 rpm, docs/paper-table3.md): the one-mesh-period orbit is unstable and the orbit of two
  * mesh periods is taken instead (still one sample a revolution: 40 teeth). At 8000 rpm the motion
@@ -654,6 +690,7 @@ int main(void) {
       cmocka_unit_test(test_threads_give_identical_results),
       cmocka_unit_test(test_section_period_asked_for),
       cmocka_unit_test(test_orbit_path_agrees_with_simulation),
+      cmocka_unit_test(test_unbalance_orbit_agrees_with_simulation),
       cmocka_unit_test(test_orbit_path_doubles_and_gives_way),
       cmocka_unit_test(test_param_sweep),
       cmocka_unit_test(test_journal_resume),
