@@ -2,8 +2,10 @@
 # W8 (issue 18): the two slow cases of the real work, each fast path beside the paper's method
 # (--method simulate: every transient integrated) in the same run, one after the other.
 #   unbalance: one point of examples/paper-unbalance.yaml at 3000 rpm with 20 um on both gears (the
-#              forcing repeats every 5 driver revolutions), 1 job. The fast path shoots that orbit
-#              with chord iterations on the mesh period's monodromy (src/orbit/shoot.c).
+#              forcing repeats every 5 driver revolutions), 1 job, on the study's own model (the fine
+#              mesh since W6: 25 mm elements, reduced to 74 coordinates, RK4 at 2.5e-6 s; the coarse
+#              60-DOF mesh at 5e-6 s before). The fast path builds that orbit from the balanced one and
+#              its unbalance response and checks it on its record (docs/sweeps.md).
 #   te10:      the 10 um transmission-error variant of docs/paper-table3.md on the coarse mesh
 #              (100 mm elements, 60 DOF, RK4 5e-6 s, 200 + 100 revolutions), 2000-8000 rpm step
 #              500 (13 points), 2 jobs; the fast path is the default --method auto.

@@ -461,8 +461,15 @@ gr_status gr__sweep_orbit_point(const gr_study_t *study, const gr_model_t *model
       hi = fmax(hi, one.values[k * one.n_probes]);
     }
     bool closes = true;
-    if (st == GR_OK && guessed)
+    /* The check reads one period's closure: a record of several periods (a period that is not a whole
+     * number of samples) goes to Newton. */
+    if (st == GR_OK && guessed && per != (size_t)llround(least * (double)spr)) {
+      closes = false;
+      corrections = 1;
+      memset(delta, 0, gr_gear_orbit_problem(g)->n * sizeof *delta);
+    } else if (st == GR_OK && guessed) {
       st = check_guess(g, sr->speed, &orbit, &one, hi - lo, delta, &closes, &closure, &err);
+    }
     if (st == GR_OK && !closes) {
       gr_simulation_free(&one);
       const size_t n = gr_gear_orbit_problem(g)->n;
