@@ -54,10 +54,13 @@ const char *gr_section_kind_name(gr_section_kind kind) {
   return GR_ENUM_NAME(names, kind, "auto");
 }
 
+/* Halves of at least this many samples are also compared with their sampling noise (settled). */
+#define SETTLED_STAT_MIN_HALF 25
+
 /* A transient that has not died leaves the Poincare points drifting: their mean or their spread
  * changes between the first and the second half of the record. Such points would pass for
  * quasi-periodic (a slowly closing spiral), so they are not classified until they settle. */
-static bool settled(const double *strobe, size_t n, double min_spread) {
+bool gr__sweep_settled(const double *strobe, size_t n, double min_spread) {
   if (n < 8)
     return true;
   const size_t h = n / 2;
@@ -81,7 +84,25 @@ static bool settled(const double *strobe, size_t n, double min_spread) {
   /* Measured against the motion (min_spread: 1 % of the probe's peak-to-peak): a fixed point whose
    * samples agree to round-off is settled even though its own spread is nothing. */
   const double spread = hi - lo, scale = fmax(fmax(spread, min_spread), 1e-9 * fabs(m1) + 1e-300);
-  return fabs(m2 - m1) <= 0.05 * scale && fabs((hi1 - lo1) - (hi2 - lo2)) <= 0.2 * scale;
+  if (fabs(m2 - m1) <= 0.05 * scale && fabs((hi1 - lo1) - (hi2 - lo2)) <= 0.2 * scale)
+    return true;
+  /* The halves of a stationary scattered record (chaos) differ by chance, and their ranges most: a
+   * range is set by two extreme samples. The 10 um TE variant at 8000 rpm gave half ranges 37 % of the
+   * whole apart (the rule above allows 20 %) in three records in a row, and half means 4.4 % apart (5 %
+   * allowed) in another, so its label turned on rounding. With enough samples the halves are therefore
+   * also compared as the transient's check compares blocks (gr_settle_stationary): means to the same
+   * 5 %, standard deviations to a quarter of the range rule's 20 % (a range spans about four of them),
+   * of the samples and of their steps, each plus three standard errors of the halves' sampling noise.
+   * A drift or a closing spiral is not noise: it moves the mean or shrinks the steps beyond that. */
+  if (h < SETTLED_STAT_MIN_HALF)
+    return false;
+  gr_settle_options_t o = gr_settle_options_default();
+  o.block = h;
+  o.min_samples = 2 * h;
+  o.tol_mean = 0.05;
+  o.tol_spread = 0.05;
+  const double floor = fmax(min_spread, 1e-9 * fabs(m1) + 1e-300);
+  return gr_settle_stationary(strobe, n, 1, &floor, &o);
 }
 
 /* Rounds revolutions up to a whole number of forcing periods, so that every run ends where the
@@ -502,7 +523,7 @@ static gr_status run_point(point_ctx_t *c, const gr_sweep_request_t *req, size_t
     gr_simulation_free(&sim);
     if (st != GR_OK)
       return st;
-    const bool done = settled(pt->strobe, pt->n_strobe, 0.01 * pt->peak_to_peak);
+    const bool done = gr__sweep_settled(pt->strobe, pt->n_strobe, 0.01 * pt->peak_to_peak);
     if (!done && attempt < 2)
       continue;
     char lyap_note[200] = "";

@@ -93,6 +93,11 @@ void gr__job_encode(gr__buf_t *b, const gr_sweep_request_t *req, bool has_builde
 gr_status gr__job_serve(const unsigned char *job, size_t len, int rank, int size, gr__buf_t *out,
                         gr_error_t *err);
 
+/* Whether a record's Poincare samples (n) have settled: its halves agree in mean and range within 5 % and
+ * 20 % of the samples' spread (or of min_spread, for samples that converge to points), or, with halves of
+ * 25 samples or more, in mean, standard deviation and steps within their sampling noise (sweep.c). */
+bool gr__sweep_settled(const double *strobe, size_t n, double min_spread);
+
 /* What one point's shooting leaves to the next in a chunk: the periods of its orbit (tried first) and
  * its monodromy (Newton's first Jacobian there). */
 typedef struct {

@@ -4,4 +4,7 @@ gr_test(test_criteria SOURCES test_criteria.c LIBS gr_study gr_modal)
 gr_test(test_gear_orbit SOURCES test_gear_orbit.c LIBS gr_config gr_study gr_orbit gr_modal gr_solve gr_analysis gr_model)
 gr_test(test_memory_estimate SOURCES test_memory_estimate.c LIBS gr_config gr_study gr_modal gr_solve gr_analysis gr_model)
 gr_test(test_reduce_sparse SOURCES test_reduce_sparse.c LIBS gr_config gr_study gr_modal gr_solve gr_analysis gr_model)
+# The settledness check is module-internal (sweep_internal.h).
+gr_test(test_sweep_settled SOURCES test_sweep_settled.c LIBS gr_study gr_analysis)
+target_include_directories(test_sweep_settled PRIVATE ${PROJECT_SOURCE_DIR}/src/study)
 set_tests_properties(test_reduce_sparse test_gear_lyapunov test_sweep PROPERTIES LABELS heavy)
