@@ -4,8 +4,8 @@
 # The coarse mesh (100 mm elements, 60 DOF; its modes above 12 kHz are 17 % off, docs/paper-table3.md)
 # stays for exploration: --set shafts.driver.element_length=100mm --set shafts.driven.element_length=100mm
 # Every value the paper does not state is marked "assumed" with the reason beside it.
-# Run: gearrotor run examples/paper-helix-angle.yaml -o out --jobs 2   (7.0 s, tree of w6 before its first
-# commit, on a 2-core machine whose other core was busy, load 1.4)
+# Run: gearrotor run examples/paper-helix-angle.yaml -o out --jobs 2   (5.4 s wall, 6.5 s CPU, measured by
+# bench/bench_w6.sh at commit 906c005 on a 2-core AMD EPYC machine, load 1.3; all 9 points from shot orbits)
 study:
   name: paper-helix-angle
   title: "Seed paper: helix angle 10 to 30 deg at 3000 rpm"

@@ -4,8 +4,8 @@
 # The coarse mesh (100 mm elements, 60 DOF; its modes above 12 kHz are 17 % off, docs/paper-table3.md)
 # stays for exploration: --set shafts.driver.element_length=100mm --set shafts.driven.element_length=100mm
 # Every value the paper does not state is marked "assumed" with the reason beside it.
-# Run: gearrotor run examples/paper-mesh-damping.yaml -o out --jobs 2   (39 s, tree of w6 before its first
-# commit, on a 2-core machine whose other core was busy, load 1.4-1.9)
+# Run: gearrotor run examples/paper-mesh-damping.yaml -o out --jobs 2   (10.2 s wall, 18.9 s CPU, measured by
+# bench/bench_w6.sh at commit 906c005 on a 2-core AMD EPYC machine, load 1.2-1.3; all 50 points from shot orbits)
 study:
   name: paper-mesh-damping
   title: "Seed paper: mesh damping +50 % (0.1 -> 0.15 of critical)"

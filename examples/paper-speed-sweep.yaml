@@ -4,8 +4,8 @@
 # The coarse mesh (100 mm elements, 60 DOF; its modes above 12 kHz are 17 % off, docs/paper-table3.md)
 # stays for exploration: --set shafts.driver.element_length=100mm --set shafts.driven.element_length=100mm
 # Every value the paper does not state is marked "assumed" with the reason beside it.
-# Run: gearrotor run examples/paper-speed-sweep.yaml -o out --jobs 2   (39 s, tree of w6 before its first
-# commit, on a 2-core machine whose other core was busy, load 2.2-2.5)
+# Run: gearrotor run examples/paper-speed-sweep.yaml -o out --jobs 2   (25.6 s wall, 40.5 s CPU, measured by
+# bench/bench_w6.sh at commit 906c005 on a 2-core AMD EPYC machine, load 0.9-1.1; all 61 points from shot orbits)
 study:
   name: paper-speed-sweep
   title: "Seed paper: speed sweep 2000-8000 rpm of the baseline (its Table 3)"

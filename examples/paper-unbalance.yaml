@@ -4,9 +4,10 @@
 # The coarse mesh (100 mm elements, 60 DOF; its modes above 12 kHz are 17 % off, docs/paper-table3.md)
 # stays for exploration: --set shafts.driver.element_length=100mm --set shafts.driven.element_length=100mm
 # Every value the paper does not state is marked "assumed" with the reason beside it.
-# Run: gearrotor run examples/paper-unbalance.yaml -o out --jobs 2   (71 s, tree of w6 before its first
-# commit, on a 2-core machine whose other core was busy, load 1.7). With unbalance on the wheel the forcing
-# repeats every 5 revolutions (bench/bench_w8.sh times one such point).
+# Run: gearrotor run examples/paper-unbalance.yaml -o out --jobs 2   (14.8 s wall, 25.4 s CPU, measured by
+# bench/bench_w6.sh at commit 906c005 on a 2-core AMD EPYC machine, load 1.3; all 50 points from shot orbits).
+# With unbalance on the wheel the forcing repeats every 5 revolutions; bench/bench_w8.sh times one such point
+# at 3000 rpm: 1.33 s, against 24.0 s with --method simulate (commit c7651bd, load 1.0).
 study:
   name: paper-unbalance
   title: "Seed paper: balanced against 20 um of unbalance on both gears (its Table 5)"
