@@ -93,12 +93,20 @@ void gr__job_encode(gr__buf_t *b, const gr_sweep_request_t *req, bool has_builde
 gr_status gr__job_serve(const unsigned char *job, size_t len, int rank, int size, gr__buf_t *out,
                         gr_error_t *err);
 
+/* Whether a record's Poincare samples (n) have settled: its halves agree in mean and range within 5 % and
+ * 20 % of the samples' spread (or of min_spread, for samples that converge to points), or, with halves of
+ * 25 samples or more, in mean, standard deviation and steps within their sampling noise (sweep.c). */
+bool gr__sweep_settled(const double *strobe, size_t n, double min_spread);
+
 /* What one point's shooting leaves to the next in a chunk: the periods of its orbit (tried first) and
  * its monodromy (Newton's first Jacobian there). */
 typedef struct {
   size_t periods; /* 1 or 2 (0: 1) */
   double *mono;   /* n x n, NULL before the first orbit */
   size_t n;
+  /* The coordinates mono is in: 0 for the full model's DOF, else a digest of the reduced basis (a
+   * study-key sweep builds each point's reduced model anew, and another basis makes it meaningless). */
+  uint64_t basis;
 } gr__orbit_memo_t;
 
 void gr__orbit_memo_free(gr__orbit_memo_t *memo);

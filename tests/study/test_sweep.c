@@ -308,6 +308,11 @@ static void load_paper(gr_study_t *study, gr_model_t *model, double te) {
   gr_error_t err;
   gr_error_init(&err);
   assert_int_equal(gr_config_load(GR_SOURCE_DIR "/examples/paper-speed-sweep.yaml", study, &err), GR_OK);
+  /* The coarse mesh (100 mm elements, 60 DOF, RK4 at 5e-6 s) these tests were written for; the example
+   * itself runs the fine model. */
+  for (size_t s = 0; s < study->system.n_shafts; ++s)
+    study->system.shafts[s].element_length = 0.1;
+  study->solver.step = 5e-6;
   study->system.meshes[0].n_te = te > 0 ? 1 : 0;
   study->system.meshes[0].te_cos[0] = te;
   study->system.meshes[0].te_sin[0] = 0;
@@ -353,6 +358,42 @@ static void test_orbit_path_agrees_with_simulation(void **state) {
       assert_true(fabs(f->strobe[i] - r->strobe[i]) <= 0.01 * r->peak_to_peak);
     assert_true(fabs(f->rms - r->rms) <= 0.01 * r->peak_to_peak);
     assert_true(fabs(f->peak_to_peak - r->peak_to_peak) <= 0.01 * r->peak_to_peak);
+  }
+  gr_sweep_free(&fast);
+  gr_sweep_free(&ref);
+  gr_model_free(&model);
+  gr_study_free(&study);
+}
+
+/* 20 um of unbalance on both gears: the forcing repeats every 5 revolutions, and the orbit comes from the
+ * balanced orbit and its unbalance response, checked on its record (docs/sweeps.md). The same label, and
+ * Poincare samples within 1e-3 of the peak-to-peak of what 200 simulated revolutions settle on, for a
+ * chunk's first point (from the static equilibrium) and a continued one. */
+static void test_unbalance_orbit_agrees_with_simulation(void **state) {
+  (void)state;
+  gr_study_t study;
+  gr_model_t model;
+  gr_error_t err;
+  gr_error_init(&err);
+  load_paper(&study, &model, 0);
+  gr_model_free(&model);
+  study.system.gears[0].eccentricity = 20e-6;
+  study.system.gears[1].eccentricity = 20e-6;
+  assert_int_equal(gr_study_build_model(&study, &model, &err), GR_OK);
+  gr_sweep_t fast, ref;
+  run_method(&study, &model, 3000, 3500, 500, GR_SWEEP_METHOD_AUTO, &fast);
+  run_method(&study, &model, 3000, 3500, 500, GR_SWEEP_METHOD_SIMULATE, &ref);
+  for (size_t k = 0; k < 2; ++k) {
+    const gr_sweep_point_t *f = &fast.points[k], *r = &ref.points[k];
+    print_message("%.0f rpm: auto %s | simulate %s\n", f->speed / RPM, f->evidence, r->evidence);
+    assert_true(f->from_orbit);
+    assert_non_null(strstr(f->evidence, "balanced orbit + unbalance response"));
+    assert_int_equal(f->label, GR_STATE_PERIODIC);
+    assert_int_equal(f->label, r->label);
+    assert_int_equal(f->period, r->period);
+    assert_int_equal(f->n_strobe, r->n_strobe);
+    for (size_t i = 0; i < f->n_strobe; ++i)
+      assert_true(fabs(f->strobe[i] - r->strobe[i]) <= 1e-3 * r->peak_to_peak);
   }
   gr_sweep_free(&fast);
   gr_sweep_free(&ref);
@@ -649,6 +690,7 @@ int main(void) {
       cmocka_unit_test(test_threads_give_identical_results),
       cmocka_unit_test(test_section_period_asked_for),
       cmocka_unit_test(test_orbit_path_agrees_with_simulation),
+      cmocka_unit_test(test_unbalance_orbit_agrees_with_simulation),
       cmocka_unit_test(test_orbit_path_doubles_and_gives_way),
       cmocka_unit_test(test_param_sweep),
       cmocka_unit_test(test_journal_resume),
