@@ -27,7 +27,8 @@ static void logistic(double x0, double *x) {
 /* The rule before the statistical one: half means within 5 %, half ranges within 20 % of the spread. */
 static bool range_rule(const double *x, size_t n) {
   const size_t h = n / 2;
-  double lo = INFINITY, hi = -INFINITY, l[2] = {INFINITY, INFINITY}, u[2] = {-INFINITY, -INFINITY}, m[2] = {0, 0};
+  double lo = INFINITY, hi = -INFINITY, l[2] = {INFINITY, INFINITY}, u[2] = {-INFINITY, -INFINITY},
+         m[2] = {0, 0};
   for (size_t i = 0; i < n; ++i) {
     const int k = i >= h;
     lo = fmin(lo, x[i]);
