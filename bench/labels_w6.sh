@@ -4,8 +4,9 @@
 # against the same study run with every sweep's method set to simulate (the paper's method: every
 # transient integrated), e.g.
 #   gearrotor run examples/paper-unbalance.yaml -o SLOW --set analyses.sweeps.speed.method=simulate
-# Reads the report folders' data/**/sweep-*-points.csv. Prints one line per sweep and every point
-# that differs; exit 1 when one does.
+# Reads the report folders' data/**/sweep-*-points.csv (and -poincare.csv: for the periodic points, the
+# largest difference of their Poincare samples over the probe's peak-to-peak in the slow run). Prints one
+# line per sweep and every point that differs in label; exit 1 when one does.
 # Usage: bench/labels_w6.sh FAST_OUT SLOW_OUT STUDY...   (the -o folders; STUDY as paper-unbalance)
 set -euo pipefail
 [ $# -ge 3 ] || { echo "usage: bench/labels_w6.sh FAST_OUT SLOW_OUT STUDY..." >&2; exit 2; }
@@ -22,7 +23,17 @@ def points(path):
         key = rd.fieldnames[0]
         return {r[key]: r for r in rd}
 bad = 0
-print("%-20s %-36s %6s %6s %9s  %s" % ("study", "sweep", "points", "same", "differ", "labels (fast)"))
+def samples(path):
+    # value -> the probe's Poincare samples (column 3), in the file's unit
+    out = {}
+    if os.path.exists(path):
+        with open(path) as f:
+            rd = csv.reader(f)
+            next(rd)
+            for r in rd:
+                out.setdefault(r[0], []).append(float(r[3]))
+    return out
+print("%-20s %-36s %6s %6s %6s  %-11s %s" % ("study", "sweep", "points", "same", "differ", "max |d|/pp", "labels (fast)"))
 for s in studies:
     files = sorted(glob.glob(os.path.join(fast, s, "data", "**", "sweep-*-points.csv"), recursive=True))
     if not files:
@@ -39,8 +50,20 @@ for s in studies:
         for k in a:
             lab = a[k]["label"] + ("-" + a[k]["period"] if a[k]["label"] == "periodic" else "")
             kinds[lab] = kinds.get(lab, 0) + 1
-        print("%-20s %-36s %6d %6d %9d  %s" % (s, rel, len(a), len(same), len(diff),
-              ", ".join("%s %d" % kv for kv in sorted(kinds.items()))))
+        # Periodic points: the largest difference of their Poincare samples over the slow run's
+        # peak-to-peak of the probe (bench/accuracy.sh's rule allows 1 %).
+        sa = samples(f.replace("-points.csv", "-poincare.csv"))
+        sb = samples(g.replace("-points.csv", "-poincare.csv"))
+        pp = [k for k in same if a[k]["label"] == "periodic"]
+        pp_key = [c for c in b[next(iter(b))] if c.startswith("peak_to_peak")][0] if b else None
+        worst = 0.0
+        for k in pp:
+            xa, xb = sa.get(k, []), sb.get(k, [])
+            m = min(len(xa), len(xb))
+            if m and float(b[k][pp_key]) > 0:
+                worst = max(worst, max(abs(xa[i] - xb[i]) for i in range(m)) / float(b[k][pp_key]))
+        print("%-20s %-36s %6d %6d %6d  %-11s %s" % (s, rel, len(a), len(same), len(diff),
+              "%.1e" % worst if pp else "-", ", ".join("%s %d" % kv for kv in sorted(kinds.items()))))
         for k in sorted(diff, key=float):
             print("    %s: fast %s/%s, slow %s/%s" % (k, a[k]["label"], a[k]["period"],
                   b.get(k, {}).get("label", "-"), b.get(k, {}).get("period", "-")))
