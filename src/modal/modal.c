@@ -852,6 +852,22 @@ static double sparse_worst_error(gr__modal_ctx_t *ctx, double speed, const cand_
   return worst;
 }
 
+/* Of candidates sorted by |lambda|: the first non-rigid one (the 2 n_rb states nearest zero dropped)
+ * and the radius the set is vouched for, `complete` capped where overdamped roots begin: the crowd
+ * that Rayleigh beta K (or a strong damper) makes, whose eigenvalues are ill-conditioned, so a
+ * solver's set there need not be the nearest ones. */
+static size_t first_flexible(const gr__modal_ctx_t *ctx, const cand_t *cand, size_t m, double *complete) {
+  size_t removed = 0, k0 = 0;
+  while (removed < 2 * ctx->n_rb && k0 < m)
+    removed += cand[k0++].n_states;
+  for (size_t k = k0; k < m; k++)
+    if (cand[k].wn > 0.0 && -creal(cand[k].lambda) >= GR_SPARSE_OVERDAMPED_ZETA * cand[k].wn) {
+      *complete = fmin(*complete, cand[k].wn);
+      break;
+    }
+  return k0;
+}
+
 /* The sparse path's candidates: the rigid modes dropped, then at least `want` + GR_EXTRA_MODES modes,
  * every one up to GR_WN_RATIO times the want-th (as partial_eigen keeps) and up to wn_need, all from
  * within the radius where the set is known complete. The request grows until that holds. */
@@ -878,17 +894,7 @@ static gr_status sparse_eigen(gr__modal_ctx_t *ctx, double speed, size_t want, d
       return st;
     size_t m = sparse_candidates(ctx, &res, cand);
     double complete = res.radius - fabs(res.shift);
-    size_t removed = 0, k0 = 0;
-    while (removed < 2 * ctx->n_rb && k0 < m)
-      removed += cand[k0++].n_states;
-    /* Where overdamped roots begin, the crowd that Rayleigh beta K (or a strong damper) makes begins:
-     * its eigenvalues are ill-conditioned and Arnoldi's set there need not be the nearest ones, so
-     * the set is vouched for only below the first of them. */
-    for (size_t k = k0; k < m; k++)
-      if (cand[k].wn > 0.0 && -creal(cand[k].lambda) >= GR_SPARSE_OVERDAMPED_ZETA * cand[k].wn) {
-        complete = fmin(complete, cand[k].wn);
-        break;
-      }
+    const size_t k0 = first_flexible(ctx, cand, m, &complete);
     size_t m_ok = k0;
     while (m_ok < m && cand[m_ok].wn < complete)
       m_ok++;
@@ -911,6 +917,19 @@ static gr_status sparse_eigen(gr__modal_ctx_t *ctx, double speed, size_t want, d
     if (wn_limit >= complete && complete > 0.0)
       grow = (size_t)fmax((double)grow, (double)nev * (wn_limit / complete - 1.0) * 1.2);
     nev += grow;
+  }
+}
+
+/* A (2m x 2m) = [[0, I], [-K, -(C + speed G)]]: the state matrix of a projected set (mass I). */
+static void projected_state(const gr__projected_set_t *set, double speed, double *A) {
+  const size_t m = set->m, d = 2 * m;
+  memset(A, 0, d * d * sizeof *A);
+  for (size_t j = 0; j < m; j++) {
+    A[j + d * (m + j)] = 1.0;
+    for (size_t i = 0; i < m; i++) {
+      A[m + i + d * j] = -set->K[i + m * j];
+      A[m + i + d * (m + j)] = -(set->C[i + m * j] + speed * set->G[i + m * j]);
+    }
   }
 }
 
@@ -939,14 +958,7 @@ static gr_status projected_eigen(gr__modal_ctx_t *ctx, double speed, size_t want
     ctx->p_dim = side;
   }
   double *A = ctx->pA, *vr = ctx->pvr, *wr = ctx->pwr, *wi = ctx->pwi;
-  memset(A, 0, d * d * sizeof *A);
-  for (size_t j = 0; j < m; j++) {
-    A[j + d * (m + j)] = 1.0;
-    for (size_t i = 0; i < m; i++) {
-      A[m + i + d * j] = -f->K[i + m * j];
-      A[m + i + d * (m + j)] = -(f->C[i + m * j] + speed * f->G[i + m * j]);
-    }
-  }
+  projected_state(f, speed, A);
   lapack_int info = LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'V', (lapack_int)d, A, (lapack_int)d, wr, wi, NULL,
                                   1, vr, (lapack_int)d);
   if (info != 0)
@@ -966,15 +978,8 @@ static gr_status projected_eigen(gr__modal_ctx_t *ctx, double speed, size_t want
     c->n_states = c->complex_ ? 2 : 1;
   }
   qsort(cand, n_cand, sizeof *cand, cmp_cand);
-  size_t removed = 0, k0 = 0;
-  while (removed < 2 * ctx->n_rb && k0 < n_cand)
-    removed += cand[k0++].n_states;
   double complete = p->w_reach;
-  for (size_t k = k0; k < n_cand; k++)
-    if (cand[k].wn > 0.0 && -creal(cand[k].lambda) >= GR_SPARSE_OVERDAMPED_ZETA * cand[k].wn) {
-      complete = fmin(complete, cand[k].wn);
-      break;
-    }
+  const size_t k0 = first_flexible(ctx, cand, n_cand, &complete);
   size_t m_ok = k0;
   while (m_ok < n_cand && cand[m_ok].wn < complete)
     m_ok++;
@@ -986,15 +991,8 @@ static gr_status projected_eigen(gr__modal_ctx_t *ctx, double speed, size_t want
    * eigenvalues only. A kept eigenvalue's error
    * is taken as its distance to the nearest of those, an overestimate where the error falls with the
    * basis's reach, as a Ritz value's does once the basis holds the mode. */
-  const size_t mc = chk->m, dc = 2 * mc;
-  memset(A, 0, dc * dc * sizeof *A);
-  for (size_t j = 0; j < mc; j++) {
-    A[j + dc * (mc + j)] = 1.0;
-    for (size_t i = 0; i < mc; i++) {
-      A[mc + i + dc * j] = -chk->K[i + mc * j];
-      A[mc + i + dc * (mc + j)] = -(chk->C[i + mc * j] + speed * chk->G[i + mc * j]);
-    }
-  }
+  const size_t dc = 2 * chk->m;
+  projected_state(chk, speed, A);
   double *cr = A + dc * dc, *ci = cr + dc;
   info =
       LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'N', (lapack_int)dc, A, (lapack_int)dc, cr, ci, NULL, 1, NULL, 1);
