@@ -63,8 +63,13 @@ for f in "$src"/tests/cli/bad-run/*.yaml; do
   header_case "$f" "$bin" run --quiet -o "$work/out"
 done
 
-# 3. What lies outside the study file. A valid, small study:
-study="$src/tests/data/report-smoke.yaml"
+# 3. What lies outside the study file. A valid, small study: report-smoke with short simulated sweep
+# points and no snapshot or video, since these cases are about files, not results.
+study="$work/report-smoke.yaml"
+sed '/^  snapshots:/d; s/step: 500 rpm, revs: 8, transient_revs: 20}/step: 500 rpm, revs: 2, transient_revs: 2, method: simulate}/
+  s/modes: {count: 6, videos: \[1\]}/modes: {count: 6}/' "$src/tests/data/report-smoke.yaml" >"$study"
+grep -q 'transient_revs: 2, method: simulate' "$study" && ! grep -q 'videos\|snapshots' "$study" ||
+  failed "the light study was not derived from tests/data/report-smoke.yaml"
 
 # Templates: missing folder, a missing partial, a partial that does not parse.
 rm -rf "$work/out"

@@ -297,16 +297,19 @@ static void test_failed_run_leaves_nothing(void **state) {
   (void)rc;
 }
 
-/* Several studies in one run: each gets its folder and OUT/index.html links them with their verdicts. */
+/* Several studies in one run: each gets its folder and OUT/index.html links them with their verdicts.
+ * The layout is what is tested, so both studies are report-smoke without its time responses (the sweep,
+ * the snapshot and their criteria). */
 static void test_several_studies(void **state) {
   (void)state;
-  int rc = system("rm -rf " OUT " && mkdir -p " OUT
-                  " && sed 's/  name: report-smoke/  name: report-smoke-b/' '" GR_SOURCE_DIR
-                  "/tests/data/report-smoke.yaml' > " OUT "/b.yaml");
+  int rc = system(
+      "rm -rf " OUT " && mkdir -p " OUT " && sed '/^  sweeps:/d; /^    - {name: speed, from/d; "
+      "/^  snapshots:/d; /kind: no_chaos/d; /kind: max_rms/d; /kind: no_contact_loss/d' '" GR_SOURCE_DIR
+      "/tests/data/report-smoke.yaml' > " OUT "/a.yaml && sed 's/  name: report-smoke/  name: "
+      "report-smoke-b/' " OUT "/a.yaml > " OUT "/b.yaml && ! grep -q 'sweeps:\\|snapshots:' " OUT "/b.yaml");
   assert_int_equal(rc, 0);
   char out[4096];
-  rc = run("run '" GR_SOURCE_DIR "/tests/data/report-smoke.yaml' " OUT "/b.yaml -o " OUT "/runs --quiet", out,
-           sizeof out);
+  rc = run("run " OUT "/a.yaml " OUT "/b.yaml -o " OUT "/runs --quiet", out, sizeof out);
   assert_int_equal(rc, 1); /* both fail their separation-margin criterion */
   assert_non_null(strstr(out, OUT "/runs/index.html\n"));
   char *html = slurp(OUT "/runs/index.html");
@@ -314,7 +317,7 @@ static void test_several_studies(void **state) {
   assert_non_null(strstr(html, "href=\"report-smoke-b/index.html\""));
   assert_true(check_links(html, OUT "/runs") >= 3);
   free(html);
-  rc = run("run '" GR_SOURCE_DIR "/tests/data/report-smoke.yaml' " OUT "/b.yaml", out, sizeof out);
+  rc = run("run " OUT "/a.yaml " OUT "/b.yaml", out, sizeof out);
   assert_int_equal(rc, 2); /* several studies need -o */
   rc = system("rm -rf " OUT);
   (void)rc;

@@ -147,9 +147,12 @@ render: {size: [160, 90], frames: 2, fps: 2}
 analyses:
   modes: {count: 2}
   sweeps:
-    - {name: speed, from: 2000 rpm, to: 3500 rpm, step: 500 rpm, revs: 6, transient_revs: 10, chunk: 1}
-    - {name: clearance, param: bearings.driver-left.clearance, values: [5 um, 20 um], revs: 6,
-       transient_revs: 10, chunk: 1}
+    # Short records: these tests compare files and chunk bookkeeping, not labels. The speed sweep keeps
+    # method auto, so the shooting path is what the ranks and threads must agree on; the clearance
+    # sweep integrates every point.
+    - {name: speed, from: 2000 rpm, to: 3500 rpm, step: 500 rpm, revs: 3, transient_revs: 3, chunk: 1}
+    - {name: clearance, param: bearings.driver-left.clearance, values: [5 um, 20 um], revs: 3,
+       transient_revs: 3, method: simulate, chunk: 1}
 
 variants:
   - name: long-shaft

@@ -11,6 +11,7 @@ gr_test(test_solve_linsol SOURCES test_solve_linsol.c LIBS gr_solve)
 target_include_directories(test_solve_linsol PRIVATE ${PROJECT_SOURCE_DIR}/src/solve)
 # The reduced model in time: linear response and a nonlinear sweep point against the full model.
 gr_test(test_reduced_response SOURCES test_reduced_response.c LIBS gr_study gr_solve gr_config gr_model)
+set_tests_properties(test_reduced_response PROPERTIES LABELS heavy)
 # Event location of rk4 at the contact switches: order on a dead-zone oscillator, bit-identity of the
 # plain path, the paper's gear model with the teeth separating, and a transient ended by its check
 # (gr_transient_stop_t).

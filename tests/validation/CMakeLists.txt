@@ -5,4 +5,4 @@ gr_test(test_linear_response SOURCES test_linear_response.c LIBS gr_study gr_con
 gr_test(test_solver_agreement SOURCES test_solver_agreement.c LIBS gr_study gr_config gr_solve gr_model)
 gr_test(test_energy SOURCES test_energy.c LIBS gr_study gr_config gr_solve gr_model)
 gr_test(test_rigid_rotation SOURCES test_rigid_rotation.c LIBS gr_study gr_config gr_solve gr_model)
-set_tests_properties(test_solver_agreement PROPERTIES LABELS heavy)
+set_tests_properties(test_solver_agreement test_rigid_rotation PROPERTIES LABELS heavy)
