@@ -417,6 +417,8 @@ static void draw_raster(gr__draw_t *d) {
   if (!c->raster_image)
     return;
   cairo_t *cr = d->cr;
+  if (cairo_surface_get_type(cairo_get_target(cr)) == CAIRO_SURFACE_TYPE_SVG)
+    gr__attach_png(c->raster_image);
   cairo_save(cr);
   cairo_translate(cr, d->plot.x0, d->plot.y0);
   cairo_scale(cr, 1.0 / GR__PNG_SCALE, 1.0 / GR__PNG_SCALE);

@@ -129,9 +129,34 @@ static void png_warning_cb(png_structp png, png_const_charp msg) {
   (void)msg;
 }
 
-/* Opaque RGB (the figure background is white): a third smaller than RGBA and as exact. */
-static gr_status write_png(cairo_surface_t *img, FILE *f, const char *path, unsigned char *row,
-                           gr_error_t *err) {
+/* Where the encoder's bytes go: a FILE or a growable buffer. */
+typedef struct {
+  FILE *f;
+  buf_t *mem;
+} png_sink_t;
+
+static void png_sink_write(png_structp png, png_bytep data, size_t length) {
+  png_sink_t *sink = png_get_io_ptr(png);
+  if (sink->f) {
+    if (fwrite(data, 1, length, sink->f) != length)
+      png_error(png, strerror(errno));
+  } else {
+    buf_put(sink->mem, (const char *)data, length);
+    if (sink->mem->failed)
+      png_error(png, "out of memory");
+  }
+}
+
+static void png_sink_flush(png_structp png) {
+  png_sink_t *sink = png_get_io_ptr(png);
+  if (sink->f)
+    fflush(sink->f);
+}
+
+/* Encodes a cairo image (premultiplied native-endian 0xAARRGGBB words) as 8-bit RGB, or RGBA with
+ * `alpha`. Figures are opaque (the background is white): RGB is a quarter smaller and as exact. */
+static gr_status encode_png(cairo_surface_t *img, bool alpha, png_sink_t *sink, const char *path,
+                            unsigned char *row, gr_error_t *err) {
   const int w = cairo_image_surface_get_width(img), h = cairo_image_surface_get_height(img);
   const int stride = cairo_image_surface_get_stride(img);
   const unsigned char *data = cairo_image_surface_get_data(img);
@@ -146,30 +171,66 @@ static gr_status write_png(cairo_surface_t *img, FILE *f, const char *path, unsi
     png_destroy_write_struct(&png, &info);
     return gr_error_add(err, GR_E_IO, "plot: writing %s failed: %s", path, ctx.message);
   }
-  png_init_io(png, f);
-  png_set_IHDR(png, info, (png_uint_32)w, (png_uint_32)h, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+  png_set_write_fn(png, sink, png_sink_write, png_sink_flush);
+  png_set_IHDR(png, info, (png_uint_32)w, (png_uint_32)h, 8,
+               alpha ? PNG_COLOR_TYPE_RGB_ALPHA : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   /* 2 x 96 dpi = 192 dpi = 7559 px/m: viewers that honour pHYs show the figure at its CSS size */
   png_set_pHYs(png, info, 7559, 7559, PNG_RESOLUTION_METER);
   /* figures are flat areas and thin lines: the "up" filter alone at zlib level 3 gives files 1 % larger
    * than adaptive filtering at level 6 and takes a sixth off the CPU time of a whole figure (bench_plot) */
   png_set_filter(png, 0, PNG_FILTER_UP);
-  png_set_compression_level(png, 3);
+  png_set_compression_level(png, alpha ? 6 : 3);
   png_write_info(png, info);
+  const int channels = alpha ? 4 : 3;
   for (int y = 0; y < h; y++) {
     const unsigned char *src = data + (size_t)y * (size_t)stride;
     for (int x = 0; x < w; x++) {
       uint32_t p;
       memcpy(&p, src + 4 * (size_t)x, 4);
-      row[3 * x] = (unsigned char)(p >> 16);
-      row[3 * x + 1] = (unsigned char)(p >> 8);
-      row[3 * x + 2] = (unsigned char)p;
+      unsigned r = (p >> 16) & 0xffu, g = (p >> 8) & 0xffu, b = p & 0xffu, a = p >> 24;
+      if (alpha && a != 0 && a != 255) { /* un-premultiply */
+        r = (r * 255 + a / 2) / a;
+        g = (g * 255 + a / 2) / a;
+        b = (b * 255 + a / 2) / a;
+      }
+      unsigned char *out = row + (size_t)channels * (size_t)x;
+      out[0] = (unsigned char)r;
+      out[1] = (unsigned char)g;
+      out[2] = (unsigned char)b;
+      if (alpha)
+        out[3] = (unsigned char)a;
     }
     png_write_row(png, row);
   }
   png_write_end(png, info);
   png_destroy_write_struct(&png, &info);
   return GR_OK;
+}
+
+static gr_status write_png(cairo_surface_t *img, FILE *f, const char *path, unsigned char *row,
+                           gr_error_t *err) {
+  png_sink_t sink = {.f = f};
+  return encode_png(img, false, &sink, path, row, err);
+}
+
+void gr__attach_png(cairo_surface_t *img) {
+  const unsigned char *have = NULL;
+  unsigned long have_len = 0;
+  cairo_surface_get_mime_data(img, CAIRO_MIME_TYPE_PNG, &have, &have_len);
+  if (have)
+    return;
+  buf_t mem = {0};
+  png_sink_t sink = {.mem = &mem};
+  unsigned char *row = malloc(4 * (size_t)cairo_image_surface_get_width(img));
+  gr_error_t quiet;
+  gr_error_init(&quiet);
+  const gr_status st = row ? encode_png(img, true, &sink, "an SVG raster", row, &quiet) : GR_E_NOMEM;
+  free(row);
+  if (st != GR_OK || mem.failed ||
+      cairo_surface_set_mime_data(img, CAIRO_MIME_TYPE_PNG, (const unsigned char *)mem.data, mem.n, free,
+                                  mem.data) != CAIRO_STATUS_SUCCESS)
+    free(mem.data);
 }
 
 static gr_status render_png(gr_plot_chart_t *chart, tmpfile_t *t, gr_error_t *err) {

@@ -295,6 +295,11 @@ gr_status gr__campbell_chart(const gr_plot_campbell_t *data, const gr_plot_optio
 
 /* output.c */
 gr_status gr__write_figure(gr_plot_chart_t *chart, const char *base, gr_error_t *err);
+/* Attaches the image's own PNG encoding (RGBA, the figures' fast settings) as its CAIRO_MIME_TYPE_PNG
+ * data, which cairo's SVG surface embeds as it is instead of encoding the image again at zlib's default
+ * level: two thirds of the time of a waterfall's SVG. Without memory it attaches nothing and cairo
+ * encodes the image itself. */
+void gr__attach_png(cairo_surface_t *img);
 
 /* raster.c */
 gr_status gr__bifurcation_raster(const void *ctx, const gr__axis_t *ax, const gr__axis_t *ay, int w, int h,

@@ -246,13 +246,85 @@ static void test_auto_range(void **state) {
   gr_plot_chart_free(c);
 }
 
+typedef struct {
+  const unsigned char *data;
+  unsigned long n, at;
+} mem_reader_t;
+
+static cairo_status_t mem_read(void *closure, unsigned char *out, unsigned int length) {
+  mem_reader_t *r = closure;
+  if (r->at + length > r->n)
+    return CAIRO_STATUS_READ_ERROR;
+  memcpy(out, r->data + r->at, length);
+  r->at += length;
+  return CAIRO_STATUS_SUCCESS;
+}
+
+/* The PNG attached for cairo's SVG surface decodes to the raster it was made from: transparent,
+ * opaque and (within the rounding of premultiplied alpha) half-transparent pixels, at full size. */
+static void test_attached_png_round_trip(void **state) {
+  (void)state;
+  const int w = 37, h = 5;
+  cairo_surface_t *img = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h);
+  unsigned char *px = cairo_image_surface_get_data(img);
+  const int stride = cairo_image_surface_get_stride(img);
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++) {
+      uint32_t v;
+      switch ((x + y) % 3) {
+      case 0:
+        v = 0u;
+        break;
+      case 1:
+        v = 0xff000000u | (uint32_t)(x * 7) << 16 | (uint32_t)(y * 50) << 8 | 0x40u;
+        break;
+      default:
+        v = 0x80000000u | 0x40u << 16 | 0x20u << 8 | 0x10u; /* premultiplied: a = 128 */
+      }
+      memcpy(px + (size_t)y * (size_t)stride + 4 * (size_t)x, &v, 4);
+    }
+  cairo_surface_mark_dirty(img);
+  gr__attach_png(img);
+  const unsigned char *png = NULL;
+  unsigned long n = 0;
+  cairo_surface_get_mime_data(img, CAIRO_MIME_TYPE_PNG, &png, &n);
+  assert_non_null(png);
+  assert_memory_equal(png, "\x89PNG", 4);
+  mem_reader_t r = {png, n, 0};
+  cairo_surface_t *back = cairo_image_surface_create_from_png_stream(mem_read, &r);
+  assert_int_equal(cairo_surface_status(back), CAIRO_STATUS_SUCCESS);
+  assert_int_equal(r.at, n);
+  assert_int_equal(cairo_image_surface_get_width(back), w);
+  assert_int_equal(cairo_image_surface_get_height(back), h);
+  assert_int_equal(cairo_image_surface_get_format(back), CAIRO_FORMAT_ARGB32);
+  const unsigned char *bx = cairo_image_surface_get_data(back);
+  const int bstride = cairo_image_surface_get_stride(back);
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++) {
+      uint32_t a, b;
+      memcpy(&a, px + (size_t)y * (size_t)stride + 4 * (size_t)x, 4);
+      memcpy(&b, bx + (size_t)y * (size_t)bstride + 4 * (size_t)x, 4);
+      for (int k = 0; k < 32; k += 8) {
+        const int ca = (int)(a >> k & 0xffu), cb = (int)(b >> k & 0xffu);
+        assert_true(abs(ca - cb) <= ((a >> 24) == 0x80u ? 1 : 0));
+      }
+    }
+  /* attached once: a second call keeps the first encoding */
+  gr__attach_png(img);
+  const unsigned char *again = NULL;
+  cairo_surface_get_mime_data(img, CAIRO_MIME_TYPE_PNG, &again, &n);
+  assert_ptr_equal(again, png);
+  cairo_surface_destroy(back);
+  cairo_surface_destroy(img);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_ticks_linear),    cmocka_unit_test(test_ticks_log),
       cmocka_unit_test(test_tick_labels),     cmocka_unit_test(test_density_bin),
       cmocka_unit_test(test_density_spread),  cmocka_unit_test(test_colormap_palette),
       cmocka_unit_test(test_label_placement), cmocka_unit_test(test_equal_aspect),
-      cmocka_unit_test(test_auto_range),
+      cmocka_unit_test(test_auto_range),      cmocka_unit_test(test_attached_png_round_trip),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
