@@ -698,6 +698,62 @@ double gr_reduce_forcing_limit(const gr_model_t *model, double speed) {
   return FORCING_MULT * f;
 }
 
+/* One trial count of fixed-interface modes for gr_model_reduce. */
+typedef struct {
+  const gr_model_t *model;
+  const partition_t *p;
+  interior_t *in;
+  const csc_t *sparse;
+  const double *f_full;
+  size_t n_f_full;
+  const gr_reduce_options_t *opt;
+  double f_limit, tol;
+} reduce_try_t;
+
+/* The reduced model with k modes in *out when it passes the frequency check, NULL when it does not. */
+static gr_status try_modes(const reduce_try_t *t, size_t k, gr_reduced_t **out, gr_error_t *err) {
+  *out = NULL;
+  gr_reduced_t *r = NULL;
+  gr_status st = interior_ensure_modes(t->in, k, err);
+  if (st == GR_OK)
+    st = assemble_reduced(t->model, t->p, t->in, k, t->sparse, &r, err);
+  if (st == GR_OK)
+    st = check_reduced(r, t->f_full, t->n_f_full, t->opt->speed, t->f_limit, err);
+  if (st != GR_OK) {
+    gr_reduced_free(r);
+    return st;
+  }
+  r->speed = t->opt->speed;
+  r->f_limit = t->f_limit;
+  r->tolerance = t->tol;
+  r->auto_modes = t->opt->modes == 0;
+  r->banded = t->in->banded;
+  if (r->max_error <= t->tol)
+    *out = r;
+  else
+    gr_reduced_free(r);
+  return GR_OK;
+}
+
+/* The error of a count that does not pass, rebuilt for the message (it is a failure path). */
+static gr_status fail_modes(const reduce_try_t *t, size_t k, gr_error_t *err) {
+  gr_reduced_t *r = NULL;
+  gr_status st = interior_ensure_modes(t->in, k, err);
+  if (st == GR_OK)
+    st = assemble_reduced(t->model, t->p, t->in, k, t->sparse, &r, err);
+  if (st == GR_OK)
+    st = check_reduced(r, t->f_full, t->n_f_full, t->opt->speed, t->f_limit, err);
+  if (st == GR_OK)
+    st = gr_error_add(
+        err, GR_E_INPUT,
+        "reduce: with %zu fixed-interface modes the reduced model's frequencies differ from the "
+        "full model's by up to %.3g %% (at %.1f Hz) below %.0f Hz, more than the %.3g %% allowed; "
+        "keep more modes (solver.reduction: auto, or a number up to %zu) or none",
+        k, 100 * r->max_error, r->max_error_at, t->f_limit, 100 * t->tol, t->p->ni);
+  gr_reduced_free(r);
+  return st;
+}
+
 gr_status gr_model_reduce(const gr_model_t *model, const gr_reduce_options_t *opt, gr_reduced_t **out,
                           gr_error_t *err) {
   *out = NULL;
@@ -738,9 +794,9 @@ gr_status gr_model_reduce(const gr_model_t *model, const gr_reduce_options_t *op
   } else if ((st = frequencies(model->M, model->K, model->G, opt->speed, p.n, f_full, err)) != GR_OK) {
     goto done;
   }
-  /* auto starts from the fixed-interface modes below f_limit and adds one at a time until the
-   * check passes (with every mode kept the basis is complete): each extra mode raises the highest
-   * frequency of the reduced model, which is what limits an explicit step. */
+  /* auto starts from the fixed-interface modes below f_limit and looks for the fewest that pass the
+   * check (with every mode kept the basis is complete): each extra mode raises the highest frequency of
+   * the reduced model, which is what limits an explicit step. */
   size_t k = (size_t)opt->modes;
   if (opt->modes == 0) {
     k = 0;
@@ -757,38 +813,48 @@ gr_status gr_model_reduce(const gr_model_t *model, const gr_reduce_options_t *op
       if ((st = csc_build(full[i], p.n, &sparse[i], err)) != GR_OK)
         goto done;
   }
-  for (;;) {
-    gr_reduced_t *r = NULL;
-    if ((st = interior_ensure_modes(&in, k, err)) != GR_OK)
-      goto done;
-    if ((st = assemble_reduced(model, &p, &in, k, in.banded ? sparse : NULL, &r, err)) != GR_OK)
-      goto done;
-    if ((st = check_reduced(r, f_full, n_f_full, opt->speed, f_limit, err)) != GR_OK) {
-      gr_reduced_free(r);
-      goto done;
-    }
-    r->speed = opt->speed;
-    r->f_limit = f_limit;
-    r->tolerance = tol;
-    r->auto_modes = opt->modes == 0;
-    r->banded = in.banded;
-    if (r->max_error <= tol) {
-      *out = r;
-      goto done;
-    }
-    if (opt->modes != 0 || k == p.ni) {
-      st = gr_error_add(
-          err, GR_E_INPUT,
-          "reduce: with %zu fixed-interface modes the reduced model's frequencies differ from the "
-          "full model's by up to %.3g %% (at %.1f Hz) below %.0f Hz, more than the %.3g %% allowed; "
-          "keep more modes (solver.reduction: auto, or a number up to %zu) or none",
-          k, 100 * r->max_error, r->max_error_at, f_limit, 100 * tol, p.ni);
-      gr_reduced_free(r);
-      goto done;
-    }
-    gr_reduced_free(r);
-    ++k;
+  const reduce_try_t t = {model, &p, &in, in.banded ? sparse : NULL, f_full, n_f_full, opt, f_limit, tol};
+  gr_reduced_t *best = NULL;
+  if ((st = try_modes(&t, k, &best, err)) != GR_OK)
+    goto done;
+  if (!best && (opt->modes != 0 || k == p.ni)) {
+    st = fail_modes(&t, k, err);
+    goto done;
   }
+  if (!best) {
+    /* The Ritz frequencies of nested bases fall as modes are added (Rayleigh-Ritz), so the error falls
+     * with k: gallop to a count that passes, then bisect down to the fewest. 11 trial bases instead of
+     * 29 one at a time for the seed system on its fine mesh. */
+    size_t failing = k, passing = 0;
+    for (size_t step = 1; !passing; step *= 2) {
+      const size_t next = failing + step < p.ni ? failing + step : p.ni;
+      if ((st = try_modes(&t, next, &best, err)) != GR_OK)
+        goto done;
+      if (best)
+        passing = next;
+      else if (next == p.ni) {
+        st = fail_modes(&t, p.ni, err);
+        goto done;
+      } else
+        failing = next;
+    }
+    while (passing - failing > 1) {
+      const size_t mid = failing + (passing - failing) / 2;
+      gr_reduced_t *r = NULL;
+      if ((st = try_modes(&t, mid, &r, err)) != GR_OK) {
+        gr_reduced_free(best);
+        goto done;
+      }
+      if (r) {
+        gr_reduced_free(best);
+        best = r;
+        passing = mid;
+      } else {
+        failing = mid;
+      }
+    }
+  }
+  *out = best;
 done:
   for (int i = 0; i < 6; ++i)
     csc_free(&sparse[i]);

@@ -201,11 +201,47 @@ static void test_too_few_modes(void **state) {
   gr_study_free(&study);
 }
 
+/* auto keeps the fewest fixed-interface modes that pass the check: one fewer, asked for explicitly,
+ * fails it, and every count from there to a few more passes (the error falls as modes are added, which
+ * is what lets auto bisect instead of adding one mode at a time). */
+static void test_auto_keeps_fewest(void **state) {
+  (void)state;
+  gr_study_t study;
+  gr_model_t model;
+  load(GR_SOURCE_DIR "/examples/paper-unbalance.yaml", GR_REDUCTION_AUTO, &study, &model);
+  assert_non_null(model.reduced);
+  const size_t k = model.reduced->n_modes;
+  const double error = model.reduced->max_error;
+  print_message("auto: %zu modes, max error %.4f %%\n", k, 100 * error);
+  assert_true(k > 1);
+  gr_model_free(&model);
+  gr_error_t err;
+  gr_error_init(&err);
+  study.solver.reduction = (int)k - 1;
+  assert_int_equal(gr_study_build_model(&study, &model, &err), GR_E_INPUT);
+  assert_non_null(strstr(err.text, "more than the 0.5 % allowed"));
+  double last = INFINITY;
+  for (size_t j = k; j <= k + 4; ++j) {
+    gr_error_init(&err);
+    study.solver.reduction = (int)j;
+    assert_int_equal(gr_study_build_model(&study, &model, &err), GR_OK);
+    assert_non_null(model.reduced);
+    assert_int_equal(model.reduced->n_modes, j);
+    assert_true(model.reduced->max_error <= 0.005);
+    if (j == k)
+      assert_true(model.reduced->max_error == error);
+    assert_true(model.reduced->max_error <= last * (1 + 1e-9));
+    last = model.reduced->max_error;
+    gr_model_free(&model);
+  }
+  gr_study_free(&study);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_frequencies_coarse),    cmocka_unit_test(test_frequencies_fine),
       cmocka_unit_test(test_projection_and_forces), cmocka_unit_test(test_unbalance_node),
-      cmocka_unit_test(test_too_few_modes),
+      cmocka_unit_test(test_too_few_modes),         cmocka_unit_test(test_auto_keeps_fewest),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
