@@ -1,7 +1,10 @@
 # One static library per module, linked only to the modules to its left in the data flow of the design
 # document (docs/architecture.md); `gearrotor` aggregates them and is what programs link.
+# DLOPEN: libraries whose headers the module compiles against but that are not linked: the module opens
+# them at first use with dlopen (libOSMesa, libav: docs/architecture.md), so a process that never renders
+# or encodes does not load them.
 function(gr_module name)
-  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "DEPS;DLOPEN" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.c)
   if(NOT sources)
     message(WARNING "module src/${name} has no sources yet; skipped")
@@ -10,6 +13,13 @@ function(gr_module name)
   add_library(gr_${name} STATIC ${sources})
   target_include_directories(gr_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/${name})
   target_link_libraries(gr_${name} PUBLIC ${ARG_DEPS})
+  foreach(lib ${ARG_DLOPEN})
+    target_include_directories(gr_${name} SYSTEM PRIVATE $<TARGET_PROPERTY:${lib},INTERFACE_INCLUDE_DIRECTORIES>)
+    target_compile_options(gr_${name} PRIVATE $<TARGET_PROPERTY:${lib},INTERFACE_COMPILE_OPTIONS>)
+  endforeach()
+  if(ARG_DLOPEN)
+    target_link_libraries(gr_${name} PUBLIC ${CMAKE_DL_LIBS})
+  endif()
 endfunction()
 
 gr_module(core DEPS ${GR_LIBM} Threads::Threads)
@@ -24,8 +34,11 @@ gr_module(analysis DEPS gr_ode gr_core PkgConfig::GR_FFTW PkgConfig::GR_LAPACKE 
 gr_module(orbit DEPS gr_ode gr_core SUNDIALS::kinsol_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
           SUNDIALS::sunlinsoldense_shared PkgConfig::GR_LAPACKE PkgConfig::GR_BLAS)
 gr_module(plot DEPS gr_core PkgConfig::GR_CAIRO PkgConfig::GR_PANGOCAIRO PkgConfig::GR_PNG)
-gr_module(render DEPS gr_modal gr_model PkgConfig::GR_OSMESA PkgConfig::GR_ASSIMP PkgConfig::GR_PNG
-          PkgConfig::GR_CAIRO PkgConfig::GR_PANGOCAIRO)
+gr_module(render DEPS gr_modal gr_model PkgConfig::GR_ASSIMP PkgConfig::GR_PNG PkgConfig::GR_CAIRO
+          PkgConfig::GR_PANGOCAIRO Threads::Threads DLOPEN PkgConfig::GR_OSMESA)
+if(TARGET gr_render)
+  target_compile_definitions(gr_render PRIVATE GR_OSMESA_SONAME="${GR_OSMESA_SONAME}")
+endif()
 gr_module(video DEPS gr_core PkgConfig::GR_AVCODEC PkgConfig::GR_AVFORMAT PkgConfig::GR_AVUTIL
           PkgConfig::GR_SWSCALE)
 gr_module(report DEPS gr_study gr_modal gr_plot gr_render gr_video gr_config PkgConfig::GR_JANSSON

@@ -28,4 +28,10 @@ struct gr__backend {
  * needs a real surface of the frame's size (a pbuffer) has the size at hand. */
 gr_status gr__backend_osmesa_create(int width, int height, gr__backend_t **out, gr_error_t *err);
 
+/* What the first OSMesa context does once for the process (libOSMesa is opened then, not linked): opens
+ * soname and looks up every OSMesa entry point the backend uses, into a table that is then dropped.
+ * GR_E_IO naming the library, dlerror's reason and the Debian package when either fails. For the
+ * tests, which give it names that do not exist or lack the entry points. */
+gr_status gr__osmesa_load(const char *soname, gr_error_t *err);
+
 #endif

@@ -1,5 +1,5 @@
 /* Frames from the OSMesa renderer: the golden image of a small scene, sRGB encoding, row order,
- * the overlay and PNG round trips.
+ * the overlay and PNG round trips, and the first-use load of libOSMesa when it fails.
  *
  * The golden image is tests/render/golden/small_iso.png. After an intended change of the picture,
  * regenerate it with
@@ -20,6 +20,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "backend.h"
 #include "gearrotor/config.h"
 #include "gearrotor/render.h"
 #include "small_scene.h"
@@ -251,6 +252,26 @@ static void test_bad_size(void **state) {
   gr_renderer_free(NULL);
 }
 
+/* libOSMesa is opened at the first context, not linked: a library that is missing, or one that lacks the
+ * entry points, is GR_E_IO naming it, dlerror's reason and the Debian package, and nothing crashes. */
+static void test_osmesa_missing(void **state) {
+  (void)state;
+  gr_error_t err;
+  gr_error_init(&err);
+  assert_int_equal(gr__osmesa_load("libOSMesa-gearrotor-missing.so.0", &err), GR_E_IO);
+  print_message("%s\n", err.text);
+  assert_non_null(strstr(err.text, "render: cannot load libOSMesa-gearrotor-missing.so.0 ("));
+  assert_non_null(strstr(err.text, "cannot open shared object file")); /* dlerror's */
+  assert_non_null(strstr(err.text, "'libosmesa6'"));
+  gr_error_init(&err);
+  assert_int_equal(gr__osmesa_load("libc.so.6", &err), GR_E_IO);
+  print_message("%s\n", err.text);
+  assert_non_null(strstr(err.text, "libc.so.6 has no OSMesaCreateContextAttribs"));
+  assert_non_null(strstr(err.text, "'libosmesa6'"));
+  /* The real one loads (the other tests render through it). */
+  assert_int_equal(gr__osmesa_load(GR_TEST_OSMESA_SONAME, &err), GR_OK);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test_setup_teardown(test_golden_image, setup, teardown),
@@ -259,6 +280,7 @@ int main(void) {
       cmocka_unit_test_setup_teardown(test_overlay, setup, teardown),
       cmocka_unit_test_setup_teardown(test_png_round_trip, setup, teardown),
       cmocka_unit_test(test_bad_size),
+      cmocka_unit_test(test_osmesa_missing),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
