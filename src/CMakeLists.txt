@@ -39,8 +39,8 @@ gr_module(render DEPS gr_modal gr_model PkgConfig::GR_ASSIMP PkgConfig::GR_PNG P
 if(TARGET gr_render)
   target_compile_definitions(gr_render PRIVATE GR_OSMESA_SONAME="${GR_OSMESA_SONAME}")
 endif()
-gr_module(video DEPS gr_core PkgConfig::GR_AVCODEC PkgConfig::GR_AVFORMAT PkgConfig::GR_AVUTIL
-          PkgConfig::GR_SWSCALE)
+gr_module(video DEPS gr_core Threads::Threads DLOPEN PkgConfig::GR_AVCODEC PkgConfig::GR_AVFORMAT
+          PkgConfig::GR_AVUTIL PkgConfig::GR_SWSCALE)
 gr_module(report DEPS gr_study gr_modal gr_plot gr_render gr_video gr_config PkgConfig::GR_JANSSON
           PkgConfig::GR_NETTLE)
 gr_module(solve DEPS gr_ode gr_model PkgConfig::GR_LAPACKE PkgConfig::GR_BLAS SUNDIALS::arkode_shared

@@ -1,7 +1,8 @@
 /* MP4 (H.264 through libx264, yuv420p, fast start) from top-down RGBA8 frames.
  *
  * The encode goes to a temporary beside the target (core.h's output rules) and is renamed into place only
- * after the trailer is written, so PATH is either absent, the previous file, or a complete video. */
+ * after the trailer is written, so PATH is either absent, the previous file, or a complete video.
+ * libav is reached through the table of libav.h, loaded by the first gr_video_open of the process. */
 #include "gearrotor/video.h"
 
 #include <errno.h>
@@ -13,13 +14,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include <libavcodec/avcodec.h>
-#include <libavformat/avformat.h>
-#include <libavutil/dict.h>
-#include <libavutil/error.h>
-#include <libavutil/frame.h>
-#include <libavutil/log.h>
-#include <libswscale/swscale.h>
+#include "libav.h" /* libav, opened at the first video */
 
 #define GR_VIDEO_DEFAULT_CRF 20
 #define GR_VIDEO_ENCODER     "libx264"
@@ -28,9 +23,10 @@
 #define GR_VIDEO_PRESET "medium"
 
 struct gr_video {
-  char *path;     /* target, renamed into at close */
-  gr_out_t out;   /* the core's rules for the target: a temporary beside it, or the device itself */
-  char *tmp_path; /* what libav writes (out.write_path) */
+  const gr__libav_t *av; /* the loaded libav */
+  char *path;            /* target, renamed into at close */
+  gr_out_t out;          /* the core's rules for the target: a temporary beside it, or the device itself */
+  char *tmp_path;        /* what libav writes (out.write_path) */
   int width, height;
   int64_t next_pts;     /* in the codec time base 1/fps: 0, 1, 2, ... */
   int failed;           /* a write failed: the encoder state is unknown, only close/abort remain */
@@ -42,15 +38,17 @@ struct gr_video {
   AVPacket *packet;       /* reused output packet */
 };
 
-static const char *av_message(int code, char *buf, size_t size) {
-  if (av_strerror(code, buf, size) < 0)
+static const char *av_message(const gr__libav_t *av, int code, char *buf, size_t size) {
+  if (av->av_strerror(code, buf, size) < 0)
     snprintf(buf, size, "libav error %d", code);
   return buf;
 }
 
-static gr_status av_failure(gr_error_t *err, gr_status status, const char *path, const char *what, int code) {
+static gr_status av_failure(const gr_video_t *v, gr_error_t *err, gr_status status, const char *what,
+                            int code) {
   char msg[AV_ERROR_MAX_STRING_SIZE + 64];
-  return gr_error_add(err, status, "video '%s': %s: %s", path, what, av_message(code, msg, sizeof msg));
+  return gr_error_add(err, status, "video '%s': %s: %s", v->path, what,
+                      av_message(v->av, code, msg, sizeof msg));
 }
 
 static gr_status check_options(const char *path, const gr_video_options_t *o, gr_error_t *err) {
@@ -90,14 +88,15 @@ static gr_status reserve_temp(gr_video_t *v, gr_error_t *err) {
 }
 
 static gr_status open_encoder(gr_video_t *v, const gr_video_options_t *o, gr_error_t *err) {
-  const AVCodec *x264 = avcodec_find_encoder_by_name(GR_VIDEO_ENCODER);
+  const gr__libav_t *av = v->av;
+  const AVCodec *x264 = av->avcodec_find_encoder_by_name(GR_VIDEO_ENCODER);
   if (!x264)
     return gr_error_add(err, GR_E_IO,
                         "video '%s': libavcodec has no H.264 encoder '%s': install the Debian package "
                         "'libx264-164' (a dependency of Debian's libavcodec59) or a libavcodec built with "
                         "--enable-libx264",
                         v->path, GR_VIDEO_ENCODER);
-  v->codec = avcodec_alloc_context3(x264);
+  v->codec = av->avcodec_alloc_context3(x264);
   if (!v->codec)
     return gr_error_add(err, GR_E_NOMEM, "video '%s': out of memory allocating the encoder", v->path);
   AVCodecContext *c = v->codec;
@@ -123,37 +122,39 @@ static gr_status open_encoder(gr_video_t *v, const gr_video_options_t *o, gr_err
   char crf[16];
   snprintf(crf, sizeof crf, "%d", o->crf > 0 ? o->crf : GR_VIDEO_DEFAULT_CRF);
   AVDictionary *opts = NULL;
-  av_dict_set(&opts, "preset", GR_VIDEO_PRESET, 0);
-  av_dict_set(&opts, "crf", crf, 0);
-  int rc = avcodec_open2(c, x264, &opts);
+  av->av_dict_set(&opts, "preset", GR_VIDEO_PRESET, 0);
+  av->av_dict_set(&opts, "crf", crf, 0);
+  int rc = av->avcodec_open2(c, x264, &opts);
   /* A key left over is an option libx264 did not take: the settings above would silently not apply. */
-  const AVDictionaryEntry *left = av_dict_get(opts, "", NULL, AV_DICT_IGNORE_SUFFIX);
+  const AVDictionaryEntry *left = av->av_dict_get(opts, "", NULL, AV_DICT_IGNORE_SUFFIX);
   gr_status st = GR_OK;
   if (rc < 0)
-    st = av_failure(err, GR_E_IO, v->path, "cannot open the " GR_VIDEO_ENCODER " encoder", rc);
+    st = av_failure(v, err, GR_E_IO, "cannot open the " GR_VIDEO_ENCODER " encoder", rc);
   else if (left)
     st = gr_error_add(err, GR_E_INTERNAL, "video '%s': " GR_VIDEO_ENCODER " did not accept option '%s'",
                       v->path, left->key);
-  av_dict_free(&opts);
+  av->av_dict_free(&opts);
   return st;
 }
 
 static gr_status open_stream(gr_video_t *v, gr_error_t *err) {
-  v->stream = avformat_new_stream(v->fmt, NULL);
+  const gr__libav_t *av = v->av;
+  v->stream = av->avformat_new_stream(v->fmt, NULL);
   if (!v->stream)
     return gr_error_add(err, GR_E_NOMEM, "video '%s': out of memory allocating the stream", v->path);
   /* A hint only: the mp4 muxer picks its own timescale at write_header, packets are rescaled. */
   v->stream->time_base = v->codec->time_base;
   v->stream->avg_frame_rate = v->codec->framerate;
-  int rc = avcodec_parameters_from_context(v->stream->codecpar, v->codec);
+  int rc = av->avcodec_parameters_from_context(v->stream->codecpar, v->codec);
   if (rc < 0)
-    return av_failure(err, GR_E_INTERNAL, v->path, "cannot copy the encoder parameters", rc);
+    return av_failure(v, err, GR_E_INTERNAL, "cannot copy the encoder parameters", rc);
   return GR_OK;
 }
 
 static gr_status open_picture(gr_video_t *v, gr_error_t *err) {
-  v->frame = av_frame_alloc();
-  v->packet = av_packet_alloc();
+  const gr__libav_t *av = v->av;
+  v->frame = av->av_frame_alloc();
+  v->packet = av->av_packet_alloc();
   if (!v->frame || !v->packet)
     return gr_error_add(err, GR_E_NOMEM, "video '%s': out of memory allocating frame buffers", v->path);
   v->frame->format = AV_PIX_FMT_YUV420P;
@@ -161,55 +162,58 @@ static gr_status open_picture(gr_video_t *v, gr_error_t *err) {
   v->frame->height = v->height;
   v->frame->color_range = AVCOL_RANGE_MPEG;
   v->frame->colorspace = AVCOL_SPC_BT709;
-  int rc = av_frame_get_buffer(v->frame, 0);
+  int rc = av->av_frame_get_buffer(v->frame, 0);
   if (rc < 0)
-    return av_failure(err, GR_E_NOMEM, v->path, "cannot allocate the yuv420p picture", rc);
+    return av_failure(v, err, GR_E_NOMEM, "cannot allocate the yuv420p picture", rc);
   /* BITEXACT + ACCURATE_RND: the same RGBA gives the same YUV on every CPU, whatever SIMD it has. */
-  v->sws = sws_getContext(v->width, v->height, AV_PIX_FMT_RGBA, v->width, v->height, AV_PIX_FMT_YUV420P,
-                          SWS_BILINEAR | SWS_ACCURATE_RND | SWS_BITEXACT, NULL, NULL, NULL);
+  v->sws = av->sws_getContext(v->width, v->height, AV_PIX_FMT_RGBA, v->width, v->height, AV_PIX_FMT_YUV420P,
+                              SWS_BILINEAR | SWS_ACCURATE_RND | SWS_BITEXACT, NULL, NULL, NULL);
   if (!v->sws)
     return gr_error_add(err, GR_E_INTERNAL,
                         "video '%s': libswscale cannot convert RGBA to yuv420p at %d x %d", v->path, v->width,
                         v->height);
-  const int *bt709 = sws_getCoefficients(SWS_CS_ITU709);
-  if (sws_setColorspaceDetails(v->sws, bt709, 1, bt709, 0, 0, 1 << 16, 1 << 16) < 0)
+  const int *bt709 = av->sws_getCoefficients(SWS_CS_ITU709);
+  if (av->sws_setColorspaceDetails(v->sws, bt709, 1, bt709, 0, 0, 1 << 16, 1 << 16) < 0)
     return gr_error_add(err, GR_E_INTERNAL, "video '%s': libswscale refused the BT.709 conversion", v->path);
   return GR_OK;
 }
 
 static gr_status open_muxer(gr_video_t *v, gr_error_t *err) {
-  int rc = avio_open(&v->fmt->pb, v->tmp_path, AVIO_FLAG_WRITE);
+  const gr__libav_t *av = v->av;
+  int rc = av->avio_open(&v->fmt->pb, v->tmp_path, AVIO_FLAG_WRITE);
   if (rc < 0)
-    return av_failure(err, GR_E_IO, v->path, "cannot open the temporary file for writing", rc);
+    return av_failure(v, err, GR_E_IO, "cannot open the temporary file for writing", rc);
   /* faststart: the muxer rewrites the file at the trailer with moov before mdat, so a browser can
    * start playing before the whole file has arrived. bitexact: no "Lavf<version>" encoder tag. */
   v->fmt->flags |= AVFMT_FLAG_BITEXACT;
   AVDictionary *opts = NULL;
-  av_dict_set(&opts, "movflags", "+faststart", 0);
-  rc = avformat_write_header(v->fmt, &opts);
-  av_dict_free(&opts);
+  av->av_dict_set(&opts, "movflags", "+faststart", 0);
+  rc = av->avformat_write_header(v->fmt, &opts);
+  av->av_dict_free(&opts);
   if (rc < 0)
-    return av_failure(err, GR_E_IO, v->path, "cannot write the MP4 header", rc);
+    return av_failure(v, err, GR_E_IO, "cannot write the MP4 header", rc);
   return GR_OK;
 }
 
 static void free_video(gr_video_t *v) {
+  const gr__libav_t *av = v->av;
   if (v->fmt) {
-    avio_closep(&v->fmt->pb);
-    avformat_free_context(v->fmt);
+    av->avio_closep(&v->fmt->pb);
+    av->avformat_free_context(v->fmt);
   }
-  avcodec_free_context(&v->codec);
-  sws_freeContext(v->sws);
-  av_frame_free(&v->frame);
-  av_packet_free(&v->packet);
+  av->avcodec_free_context(&v->codec);
+  av->sws_freeContext(v->sws);
+  av->av_frame_free(&v->frame);
+  av->av_packet_free(&v->packet);
   gr_out_abort(&v->out); /* nothing left after a commit; the temporary after a failure */
   free(v->path);
   free(v);
 }
 
 static void discard(gr_video_t *v) {
+  const gr__libav_t *av = v->av;
   if (v->fmt)
-    avio_closep(&v->fmt->pb);
+    av->avio_closep(&v->fmt->pb);
   free_video(v);
 }
 
@@ -217,9 +221,9 @@ static void discard(gr_video_t *v) {
  * because it changes only what libav prints (x264's banner and statistics at INFO), never what it
  * does, and every libav error we care about comes back as a return code that goes into gr_error_t.
  * Only the default level is lowered, so a host program that chose its own level keeps it. */
-static void quiet_libav(void) {
-  if (av_log_get_level() == AV_LOG_INFO)
-    av_log_set_level(AV_LOG_ERROR);
+static void quiet_libav(const gr__libav_t *av) {
+  if (av->av_log_get_level() == AV_LOG_INFO)
+    av->av_log_set_level(AV_LOG_ERROR);
 }
 
 gr_status gr_video_open(const char *path, const gr_video_options_t *options, gr_video_t **out,
@@ -232,11 +236,17 @@ gr_status gr_video_open(const char *path, const gr_video_options_t *options, gr_
   gr_status st = check_options(path, options, err);
   if (st != GR_OK)
     return st;
-  quiet_libav();
+  const gr__libav_t *av;
+  const char *why;
+  st = gr__libav(&av, &why);
+  if (st != GR_OK)
+    return gr_error_add(err, st, "video '%s': %s", path, why);
+  quiet_libav(av);
 
   gr_video_t *v = gr_calloc(1, sizeof *v, err);
   if (!v)
     return GR_E_NOMEM;
+  v->av = av;
   v->width = options->width;
   v->height = options->height;
   v->path = copy_string(path, err);
@@ -247,9 +257,9 @@ gr_status gr_video_open(const char *path, const gr_video_options_t *options, gr_
   st = reserve_temp(v, err);
   if (st == GR_OK) {
     /* "mp4" by name: the temporary file's suffix says nothing about the format. */
-    int rc = avformat_alloc_output_context2(&v->fmt, NULL, "mp4", v->tmp_path);
+    int rc = av->avformat_alloc_output_context2(&v->fmt, NULL, "mp4", v->tmp_path);
     if (rc < 0)
-      st = av_failure(err, GR_E_INTERNAL, path, "libavformat has no mp4 muxer", rc);
+      st = av_failure(v, err, GR_E_INTERNAL, "libavformat has no mp4 muxer", rc);
   }
   if (st == GR_OK)
     st = open_encoder(v, options, err);
@@ -270,24 +280,26 @@ gr_status gr_video_open(const char *path, const gr_video_options_t *options, gr_
 /* Moves every packet the encoder has ready into the muxer; at the end of the stream (after the
  * NULL frame) that is all the delayed B-frame packets. */
 static gr_status drain(gr_video_t *v, gr_error_t *err) {
+  const gr__libav_t *av = v->av;
   for (;;) {
-    int rc = avcodec_receive_packet(v->codec, v->packet);
+    int rc = av->avcodec_receive_packet(v->codec, v->packet);
     if (rc == AVERROR(EAGAIN) || rc == AVERROR_EOF)
       return GR_OK;
     if (rc < 0)
-      return av_failure(err, GR_E_INTERNAL, v->path, "H.264 encoding failed", rc);
-    av_packet_rescale_ts(v->packet, v->codec->time_base, v->stream->time_base);
+      return av_failure(v, err, GR_E_INTERNAL, "H.264 encoding failed", rc);
+    av->av_packet_rescale_ts(v->packet, v->codec->time_base, v->stream->time_base);
     v->packet->stream_index = v->stream->index;
-    rc = av_interleaved_write_frame(v->fmt, v->packet); /* takes the packet's data, leaves it blank */
+    rc = av->av_interleaved_write_frame(v->fmt, v->packet); /* takes the packet's data, leaves it blank */
     if (rc < 0)
-      return av_failure(err, GR_E_IO, v->path, "cannot write to the temporary file", rc);
+      return av_failure(v, err, GR_E_IO, "cannot write to the temporary file", rc);
   }
 }
 
 static gr_status encode(gr_video_t *v, const AVFrame *frame, gr_error_t *err) {
-  int rc = avcodec_send_frame(v->codec, frame);
+  const gr__libav_t *av = v->av;
+  int rc = av->avcodec_send_frame(v->codec, frame);
   if (rc < 0)
-    return av_failure(err, GR_E_INTERNAL, v->path, "the H.264 encoder refused a frame", rc);
+    return av_failure(v, err, GR_E_INTERNAL, "the H.264 encoder refused a frame", rc);
   return drain(v, err);
 }
 
@@ -302,14 +314,15 @@ gr_status gr_video_write_rgba(gr_video_t *video, const unsigned char *rgba, size
                         "video '%s': row stride %zu bytes is not allowed for %d RGBA pixels (%d..%d)",
                         video->path, stride, video->width, video->width * 4, INT_MAX);
   /* The encoder may still hold a reference to the previous picture. */
-  int rc = av_frame_make_writable(video->frame);
+  const gr__libav_t *av = video->av;
+  int rc = av->av_frame_make_writable(video->frame);
   if (rc < 0) {
     video->failed = 1;
-    return av_failure(err, GR_E_NOMEM, video->path, "cannot get a writable picture", rc);
+    return av_failure(video, err, GR_E_NOMEM, "cannot get a writable picture", rc);
   }
   const uint8_t *src[1] = {rgba};
   const int src_stride[1] = {(int)stride};
-  sws_scale(video->sws, src, src_stride, 0, video->height, video->frame->data, video->frame->linesize);
+  av->sws_scale(video->sws, src, src_stride, 0, video->height, video->frame->data, video->frame->linesize);
   video->frame->pts = video->next_pts++;
   gr_status st = encode(video, video->frame, err);
   if (st != GR_OK)
@@ -318,6 +331,7 @@ gr_status gr_video_write_rgba(gr_video_t *video, const unsigned char *rgba, size
 }
 
 static gr_status finish(gr_video_t *v, gr_error_t *err) {
+  const gr__libav_t *av = v->av;
   if (v->failed)
     return gr_error_add(err, GR_E_INTERNAL, "video '%s': not written because an earlier frame failed",
                         v->path);
@@ -327,12 +341,12 @@ static gr_status finish(gr_video_t *v, gr_error_t *err) {
   gr_status st = encode(v, NULL, err);
   if (st != GR_OK)
     return st;
-  int rc = av_write_trailer(v->fmt);
+  int rc = av->av_write_trailer(v->fmt);
   if (rc < 0)
-    return av_failure(err, GR_E_IO, v->path, "cannot write the MP4 trailer", rc);
-  rc = avio_closep(&v->fmt->pb);
+    return av_failure(v, err, GR_E_IO, "cannot write the MP4 trailer", rc);
+  rc = av->avio_closep(&v->fmt->pb);
   if (rc < 0)
-    return av_failure(err, GR_E_IO, v->path, "cannot close the temporary file", rc);
+    return av_failure(v, err, GR_E_IO, "cannot close the temporary file", rc);
   v->tmp_path = NULL;
   return gr_out_commit(&v->out, err);
 }

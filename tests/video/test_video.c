@@ -1,6 +1,6 @@
 /* The MP4 writer: what libavformat/libavcodec read back (codec, pixel format, size, frame count,
  * timestamps, duration, pixels), fast start, byte-identical repeats, and that no failure or abort
- * leaves anything at the target or beside it. */
+ * leaves anything at the target or beside it, and the first-use load of libav when it fails. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -19,9 +19,11 @@
 
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
+#include <libavutil/macros.h>
 #include <libswscale/swscale.h>
 
 #include "gearrotor/video.h"
+#include "libav.h"
 
 enum { W = 320, H = 240, FPS = 24, N = 48, PAD = 36 };
 static const size_t STRIDE = W * 4 + PAD; /* padded rows: the writer must honour the stride */
@@ -440,6 +442,34 @@ static void test_bad_stride(void **state) {
   assert_int_equal(read_back(path).frames, 1);
 }
 
+/* libav is opened at the first video, not linked: a library that is missing, or one that lacks the entry
+ * points, is GR_E_IO naming it, dlerror's reason and the Debian package, and nothing crashes. */
+static void test_missing_library(void **state) {
+  (void)state;
+  const char *const avutil = "libavutil.so." AV_STRINGIFY(LIBAVUTIL_VERSION_MAJOR);
+  const char *const avcodec = "libavcodec.so." AV_STRINGIFY(LIBAVCODEC_VERSION_MAJOR);
+  const char *const avformat = "libavformat.so." AV_STRINGIFY(LIBAVFORMAT_VERSION_MAJOR);
+  const char *const swscale = "libswscale.so." AV_STRINGIFY(LIBSWSCALE_VERSION_MAJOR);
+  char why[1024];
+  /* The last of the four missing, the first three opened. */
+  const char *const missing[GR__LIBAV_COUNT] = {avutil, avcodec, avformat,
+                                                "libswscale-gearrotor-missing.so.0"};
+  assert_int_equal(gr__libav_load(missing, why, sizeof why), GR_E_IO);
+  print_message("%s\n", why);
+  assert_non_null(strstr(why, "cannot load libswscale-gearrotor-missing.so.0 ("));
+  assert_non_null(strstr(why, "cannot open shared object file")); /* dlerror's */
+  assert_non_null(strstr(why, "'libswscale" AV_STRINGIFY(LIBSWSCALE_VERSION_MAJOR) "'"));
+  /* A library without the entry points. */
+  const char *const wrong[GR__LIBAV_COUNT] = {"libc.so.6", "libc.so.6", "libc.so.6", "libc.so.6"};
+  assert_int_equal(gr__libav_load(wrong, why, sizeof why), GR_E_IO);
+  print_message("%s\n", why);
+  assert_non_null(strstr(why, "libc.so.6 has no av_strerror"));
+  assert_non_null(strstr(why, "'libavutil" AV_STRINGIFY(LIBAVUTIL_VERSION_MAJOR) "'"));
+  /* The real ones load (the other tests encode through them). */
+  const char *const real[GR__LIBAV_COUNT] = {avutil, avcodec, avformat, swscale};
+  assert_int_equal(gr__libav_load(real, why, sizeof why), GR_OK);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_read_back),
@@ -451,6 +481,7 @@ int main(void) {
       cmocka_unit_test(test_abort_leaves_nothing),
       cmocka_unit_test(test_replace_only_when_complete),
       cmocka_unit_test(test_bad_stride),
+      cmocka_unit_test(test_missing_library),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
