@@ -15,6 +15,8 @@ packages=(
   libfftw3-dev         # spectra
   libarpack2-dev libsuitesparse-dev   # lowest modes of large models (Arnoldi on a sparse LU)
   libcairo2-dev libpango1.0-dev libpng-dev   # 2D figures and frame overlays
+  # libOSMesa and libav are opened at first use (dlopen, docs/architecture.md): the -dev packages give the
+  # headers and depend on the runtime ones (libosmesa6, libavcodec59, libavformat59, libavutil57, libswscale6).
   libosmesa6-dev libassimp-dev               # off-screen 3D rendering, meshes
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev   # MP4 video
   libopenmpi-dev openmpi-bin   # sweeps across machines (mpirun -np N gearrotor run ...)

@@ -11,9 +11,10 @@
 #include <string.h>
 #include <unistd.h>
 
-/* The shared libraries (LAPACK, OpenBLAS, SUNDIALS, libyaml, and the renderer's LLVM through OSMesa,
- * assimp, libav, which are mapped from the start): 94 MB measured as the peak of `gearrotor check` on
- * a 60-DOF study (Debian 12, bench/results/), rounded up. */
+/* The shared libraries (LAPACK, OpenBLAS, SUNDIALS, libyaml, assimp, and the renderer's LLVM through
+ * OSMesa and libav, which a run opens at its first frame and video): 94 MB measured as the peak of
+ * `gearrotor check` on a 60-DOF study when all of them were linked (Debian 12, bench/results/), rounded
+ * up. `check` itself, which opens neither, now peaks at about 23 MB. */
 #define LIBRARIES_BYTES 100e6
 #define WATERFALL_BYTES 8192.0 /* a point's waterfall row and spectral peaks */
 #define PROBES_RECORDED 4.0    /* the sweep probe, its rate, and two more for the figures */

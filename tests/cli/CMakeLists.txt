@@ -69,3 +69,9 @@ add_test(NAME cli_hostile_model
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_model.sh $<TARGET_FILE:gearrotor-cli> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/hostile-model)
 set_tests_properties(cli_hostile_model PROPERTIES TIMEOUT 300 ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
+
+# libOSMesa and libav are opened at first use (docs/architecture.md): not needed by the binary, not
+# loaded by `check`.
+add_test(NAME cli_render_video_libs_lazy
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lazy_libraries.sh $<TARGET_FILE:gearrotor-cli>
+                 ${PROJECT_SOURCE_DIR}/tests/data/report-smoke.yaml)
