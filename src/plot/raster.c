@@ -110,10 +110,16 @@ gr_status gr__bifurcation_raster(const void *ctx, const gr__axis_t *ax, const gr
   for (int k = 0; k < 256; k++)
     lut[k] =
         gr__colormap_argb(GR__DENSITY_T_SPARSE + (GR__DENSITY_T_DENSE - GR__DENSITY_T_SPARSE) * k / 255.0);
+  /* The colour of each count below LEVELS_CACHED, worked out once: most pixels hold small counts. */
+  enum { LEVELS_CACHED = 4096 };
+  uint32_t by_count[LEVELS_CACHED];
+  by_count[0] = 0u;
+  for (unsigned c = 1; c < LEVELS_CACHED; c++)
+    by_count[c] = lut[(int)lround(255.0 * fmin(1.0, log((double)c) / lhi))];
   for (int y = 0; y < h; y++)
     for (int x = 0; x < w; x++) {
       const unsigned c = counts[(size_t)y * nx + (size_t)x];
-      const uint32_t v = c ? lut[(int)lround(255.0 * log((double)c) / lhi)] : 0u;
+      const uint32_t v = c < LEVELS_CACHED ? by_count[c] : lut[(int)lround(255.0 * log((double)c) / lhi)];
       put_pixel(data, stride, x, y, v);
     }
   free(counts);
@@ -176,27 +182,38 @@ gr_status gr__waterfall_raster(const void *ctx, const gr__axis_t *ax, const gr__
   const gr_plot_waterfall_t *wf = c->data;
   (void)colorbar_hi;
   double *rows = gr_calloc((size_t)h, sizeof *rows, err);
-  if (!rows)
+  uint32_t *column = gr_calloc((size_t)h, sizeof *column, err);
+  if (!rows || !column) {
+    free(rows);
+    free(column);
     return GR_E_NOMEM;
+  }
   uint32_t lut[256];
   for (int k = 0; k < 256; k++)
     lut[k] = gr__colormap_argb(k / 255.0);
+  /* A speed cell spans many pixel columns (all of them for one speed): its colours are worked out once,
+   * where the cell starts, and copied to the rest. */
   long current = -2;
   for (int x = 0; x < w; x++) {
     const long k = speed_cell(wf, unmap(ax, x + 0.5, 0, w));
-    if (k != current && k >= 0)
-      spectrum_rows(wf, wf->amplitude + (size_t)k * wf->n_freq, ay, h, rows);
-    current = k;
-    for (int y = 0; y < h; y++) {
-      uint32_t v = 0;
-      if (k >= 0 && !isnan(rows[y])) {
-        const double db = rows[y] > 0 ? 20.0 * log10(rows[y] / c->max_amplitude) : -INFINITY;
-        const double t = fmin(1, fmax(0, (db + c->range_db) / c->range_db));
-        v = lut[(int)lround(255.0 * t)];
+    if (k != current) {
+      if (k >= 0)
+        spectrum_rows(wf, wf->amplitude + (size_t)k * wf->n_freq, ay, h, rows);
+      for (int y = 0; y < h; y++) {
+        uint32_t v = 0;
+        if (k >= 0 && !isnan(rows[y])) {
+          const double db = rows[y] > 0 ? 20.0 * log10(rows[y] / c->max_amplitude) : -INFINITY;
+          const double t = fmin(1, fmax(0, (db + c->range_db) / c->range_db));
+          v = lut[(int)lround(255.0 * t)];
+        }
+        column[y] = v;
       }
-      put_pixel(data, stride, x, y, v);
+      current = k;
     }
+    for (int y = 0; y < h; y++)
+      put_pixel(data, stride, x, y, column[y]);
   }
   free(rows);
+  free(column);
   return GR_OK;
 }
