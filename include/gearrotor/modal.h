@@ -200,6 +200,86 @@ gr_status gr_campbell_cover(const gr_model_t *model, const double *speeds, size_
                             double f_need_hz, const gr_excitation_t *exc, size_t n_exc, gr_campbell_t *out,
                             gr_campbell_cover_t *cover, gr_error_t *err);
 
+/* ---- Linear forced response (src/modal/forced.c, docs/forced-response.md) ----
+ *
+ * The steady-state harmonic response of the machine linearised as gr_modal_solve linearises it:
+ *   (K + i w (C + W G) - w^2 M) X = F,   x(t) = Re(X e^{i w t}),
+ * with W the driver speed (rad/s) and w the forcing frequency (rad/s). K carries the mean mesh stiffness
+ * and the in-contact stiffness of nonlinear bearings, C the structural and mesh damping (gr_model_t);
+ * backlash and bearing clearance do not enter. One complex LU (LAPACK zgetrf) per frequency. */
+
+/* Unbalance response over driver speeds. The model's unbalances (gr_model_t.unbalance: gears and disks
+ * with e > 0, F = m e w^2 rotating with its shaft) are grouped by shaft: the unbalances of one shaft
+ * force at that shaft's speed |spin ratio| W and add coherently; different shafts force at different
+ * frequencies and are solved separately (the components) and superposed. Indexing: component c of
+ * probe p at speed s is at [(s * n_components + c) * n_probes + p]; the combined values at
+ * [s * n_probes + p]. */
+typedef struct {
+  size_t n_speeds;
+  double *speeds; /* driver speeds, rad/s */
+  size_t n_probes;
+  size_t *probe_dof; /* the probed DOF (model index) */
+  size_t n_components;
+  size_t *component_shaft;   /* the shaft whose unbalances make the component */
+  double *component_ratio;   /* its spin ratio: forcing frequency = |ratio| W; the sign is its sense */
+  double complex *amplitude; /* complex amplitude of the probe DOF, m (rad for a rotation); phase arg() */
+  double *major, *minor;     /* semi-axes of the component's orbit at the probe's node (its x, y, or
+                              * rx, ry for a tilt probe; NaN for z and rz), m */
+  bool *forward;             /* the orbit turns the way the component's shaft spins */
+  double *peak;              /* combined: sum over components of |amplitude| (see below), m */
+  double *orbit_peak;        /* combined: sum over components of the major semi-axis, m */
+} gr_unbalance_response_t;
+
+/* The response at the driver speeds speeds[0..n_speeds) (rad/s, >= 0) for the probes probe_dof[0..
+ * n_probes) (any DOF of the model). The combined peak is what |x(t)| (and the orbit radius) reaches
+ * when the components' frequencies are incommensurate, an upper bound otherwise. A model without
+ * unbalance gives zero components (all combined values 0). GR_E_INPUT for a bad DOF or speed;
+ * GR_E_NUMERIC when the dynamic stiffness is singular (named speed and frequency). */
+gr_status gr_unbalance_response(const gr_model_t *model, const double *speeds, size_t n_speeds,
+                                const size_t *probe_dof, size_t n_probes, gr_unbalance_response_t *out,
+                                gr_error_t *err);
+void gr_unbalance_response_free(gr_unbalance_response_t *r);
+
+/* Amplification factor of one peak of an amplitude curve by the half-power method (API 684): N_c the
+ * speed of the peak, N1 < N_c < N2 where the curve falls to peak / sqrt(2) (linear interpolation),
+ * AF = N_c / (N2 - N1). determined is false when the curve does not fall to peak / sqrt(2) on both
+ * sides inside the range (or rises above the peak first): n1, n2 and af are then NaN where not found. */
+typedef struct {
+  size_t index;     /* sample of the local maximum */
+  double speed;     /* N_c (the vertex of the parabola through the maximum and its neighbours), as x */
+  double amplitude; /* the parabola's vertex value */
+  double n1, n2;    /* half-power speeds, as x (NaN: not found) */
+  double af;        /* N_c / (N2 - N1), NaN when not determined */
+  bool determined;
+} gr_af_peak_t;
+
+/* The local maxima of y over x (ascending, n >= 3; interior samples greater than the one before and not
+ * less than the one after, above 1e-9 of the curve's maximum) and their amplification factors, at most
+ * cap of them in out (the tallest kept when there are more, then in order of x). Returns the count. */
+size_t gr_amplification_factors(const double *x, const double *y, size_t n, gr_af_peak_t *out, size_t cap);
+
+typedef enum { GR_FRF_RECEPTANCE = 0, GR_FRF_MOBILITY, GR_FRF_ACCELERANCE } gr_frf_kind;
+const char *gr_frf_kind_name(gr_frf_kind kind); /* "receptance", "mobility", "accelerance" */
+const char *gr_frf_kind_unit(gr_frf_kind kind); /* "m/N", "m/(N s)", "m/(N s^2)" (per the DOF's unit) */
+
+/* Frequency response function at driver speed `speed` (rad/s): the receptance H(w) = X_out / F_in of a
+ * unit harmonic force (or moment) on DOF dof_in, at the frequencies f_hz[0..n) (Hz, >= 0), and the modes
+ * at that speed (gr_modal_solve) so that their damped frequencies can be marked. */
+typedef struct {
+  double speed;
+  size_t dof_in, dof_out;
+  size_t n;
+  double *f_hz;
+  double complex *H; /* receptance, m/N */
+  gr_modes_t modes;
+} gr_frf_t;
+
+gr_status gr_frf(const gr_model_t *model, double speed, size_t dof_in, size_t dof_out, const double *f_hz,
+                 size_t n, gr_frf_t *out, gr_error_t *err);
+void gr_frf_free(gr_frf_t *frf);
+/* H at sample k as receptance, mobility (i w H) or accelerance (-w^2 H). */
+double complex gr_frf_value(const gr_frf_t *frf, size_t k, gr_frf_kind kind);
+
 #ifdef __cplusplus
 }
 #endif

@@ -9,3 +9,6 @@ target_link_libraries(modal_perf PRIVATE gr_modal ${GR_LIBM})
 gr_test(test_modal_sparse SOURCES test_modal_sparse.c LIBS gr_study gr_config gr_modal gr_model)
 target_include_directories(test_modal_sparse PRIVATE ${PROJECT_SOURCE_DIR}/src/modal)
 set_tests_properties(test_modal_sparse PROPERTIES LABELS heavy)
+
+# Linear forced response: the Jeffcott rotor's closed form, half-power AF, FRFs of the seed system.
+gr_test(test_modal_forced SOURCES test_forced.c fixture.c LIBS gr_study gr_config gr_modal gr_model)
