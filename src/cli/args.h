@@ -95,4 +95,23 @@ typedef struct {
   gr_cli_sets_t versus_set;
 } sweep_args_t;
 
+#define GR_CLI_MAX_PROBES 32
+
+typedef struct {
+  gr_cli_common_t c;
+  const char *csv;
+  const char *probes[GR_CLI_MAX_PROBES];
+  size_t n_probes;
+  double from, to, step;
+  bool have_from, have_to, have_step;
+} response_args_t;
+
+typedef struct {
+  gr_cli_common_t c;
+  const char *csv, *in, *out, *kind, *grid;
+  double speed, from, to;
+  bool have_speed, have_from, have_to;
+  long points;
+} frf_args_t;
+
 #endif

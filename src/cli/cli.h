@@ -36,6 +36,8 @@ int gr_cli_analyze(int argc, char **argv);
 int gr_cli_lyapunov(int argc, char **argv);
 int gr_cli_render(int argc, char **argv);
 int gr_cli_mesh(int argc, char **argv);
+int gr_cli_response(int argc, char **argv);
+int gr_cli_frf(int argc, char **argv);
 
 extern const gr_cli_spec_t gr_cli_check_spec;
 extern const gr_cli_spec_t gr_cli_modes_spec;
@@ -49,6 +51,8 @@ extern const gr_cli_spec_t gr_cli_analyze_spec;
 extern const gr_cli_spec_t gr_cli_lyapunov_spec;
 extern const gr_cli_spec_t gr_cli_render_spec;
 extern const gr_cli_spec_t gr_cli_mesh_spec;
+extern const gr_cli_spec_t gr_cli_response_spec;
+extern const gr_cli_spec_t gr_cli_frf_spec;
 
 /* Path of the study shipped as the default job. */
 const char *gr_cli_default_study(void);

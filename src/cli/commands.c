@@ -507,3 +507,110 @@ const gr_cli_spec_t gr_cli_sweep_spec = {
     .max_files = 1,
     .binds = sweep_binds,
     .n_binds = sizeof sweep_binds / sizeof sweep_binds[0]};
+
+static const gr_opt_id response_options[] = {
+    GR_OPT_SPEED_FROM, GR_OPT_SPEED_TO, GR_OPT_RESPONSE_STEP, GR_OPT_RESPONSE_PROBE, GR_OPT_FORCED_CSV,
+    GR_OPT_JSON,       GR_OPT_SET};
+
+static const gr_cli_bind_t response_binds[] = {
+    GR_BIND_DOUBLE_GIVEN(response_args_t, GR_OPT_SPEED_FROM, from, have_from),
+    GR_BIND_DOUBLE_GIVEN(response_args_t, GR_OPT_SPEED_TO, to, have_to),
+    GR_BIND_DOUBLE_GIVEN(response_args_t, GR_OPT_RESPONSE_STEP, step, have_step),
+    GR_BIND_TEXT(response_args_t, GR_OPT_FORCED_CSV, csv),
+};
+
+const gr_cli_spec_t gr_cli_response_spec = {
+    .name = "response",
+    .usage =
+        "Usage: gearrotor response FILE --to RPM [--from RPM] [--step RPM] [--probe DOF ...] [--csv "
+        "OUT.csv]\n"
+        "                          [--json] [--set KEY=VALUE ...]\n"
+        "\n"
+        "Unbalance response of the linear model over a range of driver speeds: the steady-state solution of\n"
+        "(K + i w (C + W G) - w^2 M) X = F at every speed W, with the model linearised as 'gearrotor modes'\n"
+        "linearises it (mean mesh stiffness, bearings in contact; backlash and clearance do not enter).\n"
+        "The unbalance is the study's: every gear with an eccentricity e forces m e w^2, rotating with its\n"
+        "shaft at that shaft's speed w. The two shafts of a gear pair turn at different speeds, so each\n"
+        "shaft's unbalance is a component of its own frequency; the components are solved separately and\n"
+        "superposed. Per probe and component: amplitude (m, 0-peak; rad for a tilt), phase (deg, in\n"
+        "x(t) = A cos(w t + phase): a response lagging the force has a negative phase), the orbit ellipse's\n"
+        "semi-axes (m) and whirl (forward: the way the component's shaft spins). Combined: the sum of the\n"
+        "components' amplitudes, the peak |x(t)| reaches when their frequencies are incommensurate.\n"
+        "Per component, every peak of the amplitude curve with its amplification factor by the half-power\n"
+        "method of API 684: AF = N_c / (N2 - N1), N1 and N2 where the amplitude is peak / sqrt(2); a peak\n"
+        "whose curve does not fall that far on both sides inside the range is reported without an AF.\n"
+        "A study without eccentricity has nothing to respond to: add one with --set (example below).\n"
+        "Details and formulas: docs/forced-response.md.\n"
+        "\n",
+    .options = response_options,
+    .n_options = sizeof response_options / sizeof response_options[0],
+    .trailer = "JSON: {\"speeds_rpm\", \"components\": [{\"shaft\", \"spin_ratio\"}], \"probes\": "
+               "[{\"name\", \"unit\",\n"
+               "\"peak\", \"orbit_peak\", \"max\": {\"speed_rpm\", \"amplitude\"}, \"components\": "
+               "[{\"shaft\", \"amplitude\",\n"
+               "\"phase_deg\", \"major\", \"minor\", \"whirl\", \"peaks\": [{\"speed_rpm\", \"amplitude\", "
+               "\"n1_rpm\",\n"
+               "\"n2_rpm\", \"af\", \"determined\"}]}]}]} (arrays over the speeds; SI: m or rad).\n"
+               "\n"
+               "Exit status: 0 success, 2 bad input or usage, 3 numerical failure, 4 I/O error.\n"
+               "\n"
+               "Example: gearrotor response examples/seed-baseline.yaml --from 0 --to 10000 --step 10 \\\n"
+               "    --set gears.pinion.eccentricity=20um --set gears.wheel.eccentricity=20um \\\n"
+               "    --probe pinion.x --probe wheel.x\n",
+    .min_files = 1,
+    .max_files = 1,
+    .binds = response_binds,
+    .n_binds = sizeof response_binds / sizeof response_binds[0]};
+
+static const gr_opt_id frf_options[] = {
+    GR_OPT_SPEED,      GR_OPT_FRF_IN,   GR_OPT_FRF_OUT,    GR_OPT_FRF_FROM, GR_OPT_FRF_TO, GR_OPT_FRF_GRID,
+    GR_OPT_FRF_POINTS, GR_OPT_FRF_KIND, GR_OPT_FORCED_CSV, GR_OPT_JSON,     GR_OPT_SET};
+
+static const gr_cli_bind_t frf_binds[] = {
+    GR_BIND_DOUBLE_GIVEN(frf_args_t, GR_OPT_SPEED, speed, have_speed),
+    GR_BIND_TEXT(frf_args_t, GR_OPT_FRF_IN, in),
+    GR_BIND_TEXT(frf_args_t, GR_OPT_FRF_OUT, out),
+    GR_BIND_DOUBLE_GIVEN(frf_args_t, GR_OPT_FRF_FROM, from, have_from),
+    GR_BIND_DOUBLE_GIVEN(frf_args_t, GR_OPT_FRF_TO, to, have_to),
+    GR_BIND_TEXT(frf_args_t, GR_OPT_FRF_GRID, grid),
+    GR_BIND_LONG(frf_args_t, GR_OPT_FRF_POINTS, points),
+    GR_BIND_TEXT(frf_args_t, GR_OPT_FRF_KIND, kind),
+    GR_BIND_TEXT(frf_args_t, GR_OPT_FORCED_CSV, csv),
+};
+
+const gr_cli_spec_t gr_cli_frf_spec = {
+    .name = "frf",
+    .usage =
+        "Usage: gearrotor frf FILE --in DOF [--out DOF] [--speed RPM] [--from HZ] [--to HZ] [--grid "
+        "log|linear]\n"
+        "                     [--points N] [--kind receptance|mobility|accelerance] [--csv OUT.csv] "
+        "[--json]\n"
+        "                     [--set KEY=VALUE ...]\n"
+        "\n"
+        "Frequency response function of the linear model at one driver speed W: a unit harmonic force\n"
+        "F e^{i w t} on DOF --in, the response X e^{i w t} at DOF --out, from\n"
+        "(K + i w (C + W G) - w^2 M) X = F, with the model linearised as 'gearrotor modes' linearises it.\n"
+        "Receptance H = X / F (m/N), mobility i w H ((m/s)/N), accelerance -w^2 H ((m/s^2)/N): magnitude "
+        "and\n"
+        "phase (deg) at every frequency of the grid. The damped natural frequencies at W (the modes of\n"
+        "'gearrotor modes --speed W') are listed beside the curve's peaks, so a peak can be named by its "
+        "mode.\n"
+        "At W = 0 the matrices are symmetric and H from a to b equals H from b to a (reciprocity); at speed\n"
+        "the gyroscopic term breaks it. Details: docs/forced-response.md.\n"
+        "\n",
+    .options = frf_options,
+    .n_options = sizeof frf_options / sizeof frf_options[0],
+    .trailer =
+        "JSON: {\"speed_rpm\", \"in\", \"out\", \"kind\", \"unit\", \"f_hz\", \"magnitude\", \"phase_deg\", "
+        "\"re\", \"im\",\n"
+        "\"peaks\": [{\"f_hz\", \"magnitude\"}], \"modes\": [{\"number\", \"label\", \"f_hz\", \"fd_hz\", "
+        "\"zeta\", \"whirl\"}]}\n"
+        "\n"
+        "Exit status: 0 success, 2 bad input or usage, 3 numerical failure, 4 I/O error.\n"
+        "\n"
+        "Example: gearrotor frf examples/seed-baseline.yaml --speed 3000 --in pinion.x --out wheel.x \\\n"
+        "    --from 10 --to 3000 --points 600\n",
+    .min_files = 1,
+    .max_files = 1,
+    .binds = frf_binds,
+    .n_binds = sizeof frf_binds / sizeof frf_binds[0]};

@@ -218,6 +218,41 @@ static const gr_cli_option_t table[] = {
      2, 10000, false},
     {GR_OPT_FACE_SLICES, "--face-slices", NULL, 0, GR_ARG_COUNT, "N", "slices along a gear's face width",
      "one per 0.01 rad of twist", 1, 100000, false},
+
+    {GR_OPT_RESPONSE_PROBE, "--probe", NULL, 0, GR_ARG_TEXT, "DOF",
+     "a gear's DOF whose response is reported (repeatable): GEAR.x, GEAR.y, GEAR.z (m) or GEAR.rx, GEAR.ry, "
+     "GEAR.rz (rad); x and y (rx and ry) also give the orbit ellipse of the gear's centre (its tilt)",
+     "every gear's x", 0, 0, false},
+    {GR_OPT_RESPONSE_STEP, "--step", NULL, 0, GR_ARG_SPEED, "RPM",
+     "speed step; the half-power speeds are interpolated linearly between steps, so a step of a tenth of the "
+     "half-power band (N_c / AF) or finer gives the AF to about 1 %",
+     "1000 speeds over the range", 0, 0, false},
+    {GR_OPT_FORCED_CSV, "--csv", NULL, 0, GR_ARG_PATH, "OUT.csv",
+     "write the curves as CSV, one row per speed (response) or frequency (frf); the header names every "
+     "column "
+     "with its unit",
+     NULL, 0, 0, false},
+    {GR_OPT_FRF_IN, "--in", NULL, 0, GR_ARG_TEXT, "DOF",
+     "where the unit harmonic force acts: GEAR.x, GEAR.y, GEAR.z (a force, N) or GEAR.rx, GEAR.ry, GEAR.rz "
+     "(a "
+     "moment, N m)",
+     NULL, 0, 0, false},
+    {GR_OPT_FRF_OUT, "--out", NULL, 0, GR_ARG_TEXT, "DOF", "where the response is read, as --in",
+     "--in (the driving point)", 0, 0, false},
+    {GR_OPT_FRF_FROM, "--from", NULL, 0, GR_ARG_NUMBER, "HZ",
+     "lowest frequency, Hz (> 0 on a log grid; a model with a rigid-body mode has no response at 0 Hz)",
+     "--to / 1000 (log), --to / --points (linear)", 0, 0, false},
+    {GR_OPT_FRF_TO, "--to", NULL, 0, GR_ARG_NUMBER, "HZ", "highest frequency, Hz",
+     "1.25 times the 12th flexible mode at --speed (the highest when fewer)", 0, 0, true},
+    {GR_OPT_FRF_POINTS, "--points", NULL, 0, GR_ARG_COUNT, "N",
+     "frequencies of the grid (one complex LU each); a peak is located to the grid's spacing", "400", 2,
+     1000000, false},
+    {GR_OPT_FRF_KIND, "--kind", NULL, 0, GR_ARG_TEXT, "K",
+     "receptance H = X/F (m/N), mobility i w H ((m/s)/N) or accelerance -w^2 H ((m/s^2)/N); rad and N m "
+     "in place of m and N for rotations",
+     "receptance", 0, 0, false},
+    {GR_OPT_FRF_GRID, "--grid", NULL, 0, GR_ARG_TEXT, "G", "log (equal ratios) or linear (equal steps)",
+     "log", 0, 0, false},
 };
 
 const gr_cli_option_t *gr_cli_option(gr_opt_id id) {

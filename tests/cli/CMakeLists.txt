@@ -69,3 +69,7 @@ add_test(NAME cli_hostile_model
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_model.sh $<TARGET_FILE:gearrotor-cli> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/hostile-model)
 set_tests_properties(cli_hostile_model PROPERTIES TIMEOUT 300 ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
+# The linear forced response commands: response and frf.
+gr_test(test_cli_forced SOURCES test_cli_forced.c LIBS PkgConfig::GR_JANSSON)
+target_compile_definitions(test_cli_forced PRIVATE GR_CLI_PATH="$<TARGET_FILE:gearrotor-cli>")
+add_dependencies(test_cli_forced gearrotor-cli)
