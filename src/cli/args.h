@@ -99,7 +99,7 @@ typedef struct {
 
 typedef struct {
   gr_cli_common_t c;
-  const char *csv;
+  const char *csv, *fig;
   const char *probes[GR_CLI_MAX_PROBES];
   size_t n_probes;
   double from, to, step;
@@ -108,7 +108,7 @@ typedef struct {
 
 typedef struct {
   gr_cli_common_t c;
-  const char *csv, *in, *out, *kind, *grid;
+  const char *csv, *fig, *in, *out, *kind, *grid;
   double speed, from, to;
   bool have_speed, have_from, have_to;
   long points;

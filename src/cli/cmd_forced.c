@@ -3,6 +3,7 @@
 #include "args.h"
 #include "cli.h"
 #include "gearrotor/modal.h"
+#include "gearrotor/plot.h"
 #include "gearrotor/simulate.h"
 
 #include <complex.h>
@@ -114,6 +115,62 @@ static int response_csv(const char *path, const gr_study_t *study, const gr_unba
   return gr_cli_out_commit("response", &out);
 }
 
+/* Every probe's combined amplitude (um, or mrad) against speed; each component's determined peaks
+ * labelled with speed and AF. */
+static int response_figure(const char *base, const gr_study_t *study, const gr_unbalance_response_t *r,
+                           const gr_probe_t *probes) {
+  const size_t n = r->n_speeds, np = r->n_probes;
+  double *x = malloc((n + 1) * sizeof *x), *y = malloc((n * np + 1) * sizeof *y);
+  double *curve = malloc((n + 1) * sizeof *curve);
+  gr_error_t err;
+  gr_error_init(&err);
+  gr_plot_chart_t *chart = NULL;
+  gr_status st = !x || !y || !curve ? GR_E_NOMEM : GR_OK;
+  char title[GR_NAME_MAX + 64];
+  snprintf(title, sizeof title, "Unbalance response: %s (linear)", study->system.name);
+  gr_plot_options_t o = gr_plot_options_default();
+  o.title = title;
+  o.x_label = "driver speed (rpm)";
+  o.y_label = "amplitude, 0-peak (µm; mrad for a tilt)";
+  if (st == GR_OK)
+    st = gr_plot_chart_create(&o, &chart, &err);
+  if (st == GR_OK) {
+    for (size_t s = 0; s < n; ++s)
+      x[s] = r->speeds[s] * GR_RPM_PER_RAD_S;
+    for (size_t p = 0; p < np && st == GR_OK; ++p) {
+      for (size_t s = 0; s < n; ++s)
+        y[p * n + s] = r->peak[s * np + p] * 1e6 / (probes[p].unit[0] == 'r' ? 1e3 : 1.0);
+      const gr_plot_series_t ser = {.x = x, .y = &y[p * n], .n = n, .label = probes[p].name, .color = -1};
+      st = gr_plot_chart_add_series(chart, &ser, &err);
+    }
+    for (size_t p = 0; p < np && st == GR_OK; ++p)
+      for (size_t c = 0; c < r->n_components && st == GR_OK; ++c) {
+        for (size_t s = 0; s < n; ++s)
+          curve[s] = cabs(r->amplitude[(s * r->n_components + c) * np + p]);
+        gr_af_peak_t pks[GR_AF_PEAKS_MAX];
+        const size_t npk = gr_amplification_factors(r->speeds, curve, n, pks, GR_AF_PEAKS_MAX);
+        for (size_t k = 0; k < npk && st == GR_OK; ++k) {
+          if (!pks[k].determined)
+            continue;
+          char label[96];
+          snprintf(label, sizeof label, "%.0f rpm, AF %.3g", pks[k].speed * GR_RPM_PER_RAD_S, pks[k].af);
+          st = gr_plot_chart_add_label(chart, x[pks[k].index], y[p * n + pks[k].index], label, &err);
+        }
+      }
+  }
+  if (st == GR_OK)
+    st = gr_plot_chart_write(chart, base, &err);
+  gr_plot_chart_free(chart);
+  free(x);
+  free(y);
+  free(curve);
+  if (st != GR_OK) {
+    gr_cli_report(&err);
+    return gr_status_exit_code(st);
+  }
+  return 0;
+}
+
 int gr_cli_response(int argc, char **argv) {
   response_args_t a;
   int rc = response_parse(argc, argv, &a);
@@ -121,7 +178,7 @@ int gr_cli_response(int argc, char **argv) {
     return rc < 0 ? 0 : rc;
   const double step = a.have_step ? a.step : (a.to - a.from) / 999.0;
   const size_t n = (size_t)floor((a.to - a.from) / step + 1e-9) + 1;
-  if ((rc = gr_cli_out_check("response", a.csv)) != 0)
+  if ((rc = gr_cli_out_check("response", a.csv)) != 0 || (rc = gr_cli_figure_check("response", a.fig)) != 0)
     return rc;
   gr_study_t study;
   gr_model_t model;
@@ -165,6 +222,8 @@ int gr_cli_response(int argc, char **argv) {
     goto done;
   }
   if (a.csv && (rc = response_csv(a.csv, &study, &r, probes)) != 0)
+    goto done;
+  if (a.fig && (rc = response_figure(a.fig, &study, &r, probes)) != 0)
     goto done;
 
   json_t *root = a.c.json ? json_object() : NULL;
@@ -336,6 +395,62 @@ static int frf_csv(const char *path, const gr_frf_t *frf, gr_frf_kind kind, cons
   return gr_cli_out_commit("frf", &out);
 }
 
+/* The magnitude (log) against frequency with the damped natural frequencies marked; the phase beside. */
+static int frf_figure(const char *base, const gr_study_t *study, const gr_frf_t *frf, gr_frf_kind kind,
+                      const char *unit, const char *in, const char *out, bool log_grid, double to) {
+  const size_t n = frf->n;
+  double *mag = malloc((n + 1) * sizeof *mag), *ph = malloc((n + 1) * sizeof *ph);
+  gr_error_t err;
+  gr_error_init(&err);
+  gr_status st = !mag || !ph ? GR_E_NOMEM : GR_OK;
+  for (size_t k = 0; k < n && st == GR_OK; ++k) {
+    const double complex h = gr_frf_value(frf, k, kind);
+    mag[k] = fmax(cabs(h), 1e-300);
+    ph[k] = carg(h) * RAD_TO_DEG;
+  }
+  char title[3 * 96 + GR_NAME_MAX + 96], ylab[96], phase_base[4096];
+  snprintf(title, sizeof title, "%s %s → %s at %.0f rpm: %s", gr_frf_kind_name(kind), in, out,
+           frf->speed * GR_RPM_PER_RAD_S, study->system.name);
+  snprintf(ylab, sizeof ylab, "|H| (%s)", unit);
+  snprintf(phase_base, sizeof phase_base, "%s-phase", base);
+  for (int fig = 0; fig < 2 && st == GR_OK; ++fig) {
+    gr_plot_options_t o = gr_plot_options_default();
+    o.title = title;
+    o.x_label = "frequency (Hz)";
+    o.y_label = fig == 0 ? ylab : "phase (deg)";
+    gr_plot_chart_t *chart = NULL;
+    st = gr_plot_chart_create(&o, &chart, &err);
+    if (st == GR_OK)
+      st = gr_plot_chart_axis(chart, GR_PLOT_AXIS_X, log_grid ? GR_PLOT_LOG : GR_PLOT_LINEAR, NAN, NAN, &err);
+    if (st == GR_OK && fig == 0)
+      st = gr_plot_chart_axis(chart, GR_PLOT_AXIS_Y, GR_PLOT_LOG, NAN, NAN, &err);
+    if (st == GR_OK) {
+      const gr_plot_series_t ser = {
+          .x = frf->f_hz, .y = fig == 0 ? mag : ph, .n = n, .label = NULL, .color = 0};
+      st = gr_plot_chart_add_series(chart, &ser, &err);
+    }
+    for (size_t k = 0; k < frf->modes.n_modes && st == GR_OK; ++k) {
+      const gr_mode_t *m = &frf->modes.modes[k];
+      const double fd = m->wd_rad_s / (2 * GR_PI);
+      if (m->rigid || m->zeta >= GR_FRF_RESONANT_ZETA || fd > to || fd < frf->f_hz[0])
+        continue;
+      char label[24];
+      gr_mode_label(m, label, sizeof label);
+      st = gr_plot_chart_add_ref_line(chart, GR_PLOT_AXIS_X, fd, fig == 0 ? label : NULL, 0, &err);
+    }
+    if (st == GR_OK)
+      st = gr_plot_chart_write(chart, fig == 0 ? base : phase_base, &err);
+    gr_plot_chart_free(chart);
+  }
+  free(mag);
+  free(ph);
+  if (st != GR_OK) {
+    gr_cli_report(&err);
+    return gr_status_exit_code(st);
+  }
+  return 0;
+}
+
 int gr_cli_frf(int argc, char **argv) {
   frf_args_t a;
   gr_frf_kind kind = GR_FRF_RECEPTANCE;
@@ -343,7 +458,7 @@ int gr_cli_frf(int argc, char **argv) {
   int rc = frf_parse(argc, argv, &a, &kind, &log_grid);
   if (rc != 0)
     return rc < 0 ? 0 : rc;
-  if ((rc = gr_cli_out_check("frf", a.csv)) != 0)
+  if ((rc = gr_cli_out_check("frf", a.csv)) != 0 || (rc = gr_cli_figure_check("frf", a.fig)) != 0)
     return rc;
   gr_study_t study;
   gr_model_t model;
@@ -409,6 +524,8 @@ int gr_cli_frf(int argc, char **argv) {
   else
     snprintf(unit, sizeof unit, "(%s/s%s)/%s", num, kind == GR_FRF_ACCELERANCE ? "^2" : "", den);
   if (a.csv && (rc = frf_csv(a.csv, &frf, kind, unit)) != 0)
+    goto done;
+  if (a.fig && (rc = frf_figure(a.fig, &study, &frf, kind, unit, pin.name, pout.name, log_grid, to)) != 0)
     goto done;
   /* The curve's peaks: local maxima of the magnitude. */
   double *mag = malloc(n * sizeof *mag);

@@ -508,23 +508,23 @@ const gr_cli_spec_t gr_cli_sweep_spec = {
     .binds = sweep_binds,
     .n_binds = sizeof sweep_binds / sizeof sweep_binds[0]};
 
-static const gr_opt_id response_options[] = {
-    GR_OPT_SPEED_FROM, GR_OPT_SPEED_TO, GR_OPT_RESPONSE_STEP, GR_OPT_RESPONSE_PROBE, GR_OPT_FORCED_CSV,
-    GR_OPT_JSON,       GR_OPT_SET};
+static const gr_opt_id response_options[] = {GR_OPT_SPEED_FROM,     GR_OPT_SPEED_TO,   GR_OPT_RESPONSE_STEP,
+                                             GR_OPT_RESPONSE_PROBE, GR_OPT_FORCED_CSV, GR_OPT_FORCED_FIG,
+                                             GR_OPT_JSON,           GR_OPT_SET};
 
 static const gr_cli_bind_t response_binds[] = {
     GR_BIND_DOUBLE_GIVEN(response_args_t, GR_OPT_SPEED_FROM, from, have_from),
     GR_BIND_DOUBLE_GIVEN(response_args_t, GR_OPT_SPEED_TO, to, have_to),
     GR_BIND_DOUBLE_GIVEN(response_args_t, GR_OPT_RESPONSE_STEP, step, have_step),
     GR_BIND_TEXT(response_args_t, GR_OPT_FORCED_CSV, csv),
+    GR_BIND_TEXT(response_args_t, GR_OPT_FORCED_FIG, fig),
 };
 
 const gr_cli_spec_t gr_cli_response_spec = {
     .name = "response",
     .usage =
-        "Usage: gearrotor response FILE --to RPM [--from RPM] [--step RPM] [--probe DOF ...] [--csv "
-        "OUT.csv]\n"
-        "                          [--json] [--set KEY=VALUE ...]\n"
+        "Usage: gearrotor response FILE --to RPM [--from RPM] [--step RPM] [--probe DOF ...]\n"
+        "                          [--csv OUT.csv] [--fig BASE] [--json] [--set KEY=VALUE ...]\n"
         "\n"
         "Unbalance response of the linear model over a range of driver speeds: the steady-state solution of\n"
         "(K + i w (C + W G) - w^2 M) X = F at every speed W, with the model linearised as 'gearrotor modes'\n"
@@ -540,6 +540,7 @@ const gr_cli_spec_t gr_cli_response_spec = {
         "method of API 684: AF = N_c / (N2 - N1), N1 and N2 where the amplitude is peak / sqrt(2); a peak\n"
         "whose curve does not fall that far on both sides inside the range is reported without an AF.\n"
         "A study without eccentricity has nothing to respond to: add one with --set (example below).\n"
+        "--to is required; --from defaults to 0 rpm.\n"
         "Details and formulas: docs/forced-response.md.\n"
         "\n",
     .options = response_options,
@@ -563,8 +564,8 @@ const gr_cli_spec_t gr_cli_response_spec = {
     .n_binds = sizeof response_binds / sizeof response_binds[0]};
 
 static const gr_opt_id frf_options[] = {
-    GR_OPT_SPEED,      GR_OPT_FRF_IN,   GR_OPT_FRF_OUT,    GR_OPT_FRF_FROM, GR_OPT_FRF_TO, GR_OPT_FRF_GRID,
-    GR_OPT_FRF_POINTS, GR_OPT_FRF_KIND, GR_OPT_FORCED_CSV, GR_OPT_JSON,     GR_OPT_SET};
+    GR_OPT_SPEED,      GR_OPT_FRF_IN,   GR_OPT_FRF_OUT,    GR_OPT_FRF_FROM,   GR_OPT_FRF_TO, GR_OPT_FRF_GRID,
+    GR_OPT_FRF_POINTS, GR_OPT_FRF_KIND, GR_OPT_FORCED_CSV, GR_OPT_FORCED_FIG, GR_OPT_JSON,   GR_OPT_SET};
 
 static const gr_cli_bind_t frf_binds[] = {
     GR_BIND_DOUBLE_GIVEN(frf_args_t, GR_OPT_SPEED, speed, have_speed),
@@ -576,16 +577,15 @@ static const gr_cli_bind_t frf_binds[] = {
     GR_BIND_LONG(frf_args_t, GR_OPT_FRF_POINTS, points),
     GR_BIND_TEXT(frf_args_t, GR_OPT_FRF_KIND, kind),
     GR_BIND_TEXT(frf_args_t, GR_OPT_FORCED_CSV, csv),
+    GR_BIND_TEXT(frf_args_t, GR_OPT_FORCED_FIG, fig),
 };
 
 const gr_cli_spec_t gr_cli_frf_spec = {
     .name = "frf",
     .usage =
-        "Usage: gearrotor frf FILE --in DOF [--out DOF] [--speed RPM] [--from HZ] [--to HZ] [--grid "
-        "log|linear]\n"
-        "                     [--points N] [--kind receptance|mobility|accelerance] [--csv OUT.csv] "
-        "[--json]\n"
-        "                     [--set KEY=VALUE ...]\n"
+        "Usage: gearrotor frf FILE --in DOF [--out DOF] [--speed RPM] [--from HZ] [--to HZ]\n"
+        "                     [--grid log|linear] [--points N] [--kind receptance|mobility|accelerance]\n"
+        "                     [--csv OUT.csv] [--fig BASE] [--json] [--set KEY=VALUE ...]\n"
         "\n"
         "Frequency response function of the linear model at one driver speed W: a unit harmonic force\n"
         "F e^{i w t} on DOF --in, the response X e^{i w t} at DOF --out, from\n"

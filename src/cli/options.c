@@ -253,6 +253,11 @@ static const gr_cli_option_t table[] = {
      "receptance", 0, 0, false},
     {GR_OPT_FRF_GRID, "--grid", NULL, 0, GR_ARG_TEXT, "G", "log (equal ratios) or linear (equal steps)",
      "log", 0, 0, false},
+    {GR_OPT_FORCED_FIG, "--fig", NULL, 0, GR_ARG_PATH, "BASE",
+     "draw BASE.png and BASE.svg: response: every probe's combined amplitude (um) against speed, each peak "
+     "labelled with its speed and AF; frf: the magnitude against frequency (log) with the damped natural "
+     "frequencies marked, and the phase in BASE-phase.png/.svg",
+     NULL, 0, 0, false},
 };
 
 const gr_cli_option_t *gr_cli_option(gr_opt_id id) {

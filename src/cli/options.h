@@ -113,6 +113,7 @@ typedef enum {
   GR_OPT_FRF_POINTS,
   GR_OPT_FRF_KIND,
   GR_OPT_FRF_GRID,
+  GR_OPT_FORCED_FIG,
   GR_OPT_COUNT_
 } gr_opt_id;
 

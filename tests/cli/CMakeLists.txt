@@ -71,5 +71,6 @@ add_test(NAME cli_hostile_model
 set_tests_properties(cli_hostile_model PROPERTIES TIMEOUT 300 ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
 # The linear forced response commands: response and frf.
 gr_test(test_cli_forced SOURCES test_cli_forced.c LIBS PkgConfig::GR_JANSSON)
-target_compile_definitions(test_cli_forced PRIVATE GR_CLI_PATH="$<TARGET_FILE:gearrotor-cli>")
+target_compile_definitions(test_cli_forced PRIVATE GR_CLI_PATH="$<TARGET_FILE:gearrotor-cli>"
+                                                   GR_FIG_BASE="${CMAKE_CURRENT_BINARY_DIR}/cli-forced")
 add_dependencies(test_cli_forced gearrotor-cli)

@@ -12,6 +12,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 typedef struct {
@@ -53,7 +54,8 @@ static void test_response_json(void **state) {
   (void)state;
   run_t r =
       run("response " SEED COARSE " --set gears.pinion.eccentricity=20um --set gears.wheel.eccentricity=20um"
-          " --from 6000 --to 10000 --step 20 --probe pinion.x --probe wheel.y --json");
+          " --from 6000 --to 10000 --step 20 --probe pinion.x --probe wheel.y --json --fig '" GR_FIG_BASE
+          "-response'");
   assert_int_equal(r.status, 0);
   json_t *root = parse(&r);
   assert_int_equal(json_array_size(json_object_get(root, "speeds_rpm")), 201);
@@ -82,13 +84,18 @@ static void test_response_json(void **state) {
   assert_true(af > 80 && af < 140);
   json_decref(root);
   free(r.out);
+  struct stat sb;
+  assert_int_equal(stat(GR_FIG_BASE "-response.png", &sb), 0);
+  assert_true(sb.st_size > 0);
+  remove(GR_FIG_BASE "-response.png");
+  remove(GR_FIG_BASE "-response.svg");
 }
 
 static void test_frf_json(void **state) {
   (void)state;
   run_t r =
       run("frf " SEED COARSE " --speed 3000 --in pinion.x --out wheel.x --from 100 --to 200 --points 101"
-          " --grid linear --kind mobility --json");
+          " --grid linear --kind mobility --json --fig '" GR_FIG_BASE "-frf'");
   assert_int_equal(r.status, 0);
   json_t *root = parse(&r);
   assert_string_equal(json_string_value(json_object_get(root, "kind")), "mobility");
@@ -109,6 +116,15 @@ static void test_frf_json(void **state) {
   assert_true(near);
   json_decref(root);
   free(r.out);
+  /* --fig: the magnitude and the phase, PNG and SVG */
+  const char *files[] = {GR_FIG_BASE "-frf.png", GR_FIG_BASE "-frf.svg", GR_FIG_BASE "-frf-phase.png",
+                         GR_FIG_BASE "-frf-phase.svg"};
+  for (size_t k = 0; k < 4; ++k) {
+    struct stat sb;
+    if (stat(files[k], &sb) != 0 || sb.st_size == 0)
+      fail_msg("--fig did not write %s", files[k]);
+    remove(files[k]);
+  }
 }
 
 static void test_bad_options(void **state) {
