@@ -75,3 +75,9 @@ set_tests_properties(cli_hostile_model PROPERTIES TIMEOUT 300 ENVIRONMENT "OPENB
 add_test(NAME cli_render_video_libs_lazy
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lazy_libraries.sh $<TARGET_FILE:gearrotor-cli>
                  ${PROJECT_SOURCE_DIR}/tests/data/report-smoke.yaml)
+
+# The linear forced response commands: response and frf.
+gr_test(test_cli_forced SOURCES test_cli_forced.c LIBS PkgConfig::GR_JANSSON)
+target_compile_definitions(test_cli_forced PRIVATE GR_CLI_PATH="$<TARGET_FILE:gearrotor-cli>"
+                                                   GR_FIG_BASE="${CMAKE_CURRENT_BINARY_DIR}/cli-forced")
+add_dependencies(test_cli_forced gearrotor-cli)
