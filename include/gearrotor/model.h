@@ -217,6 +217,52 @@ typedef struct {
 gr_status gr_mesh_iso6336(const gr_gear_t *driver, const gr_gear_t *driven, double torque, size_t n_harmonics,
                           gr_iso6336_t *out, gr_error_t *err);
 
+/* ISO 6336-1 method B dynamic factor K_v of a pair (docs/kv-iso6336.md). The study has no keys for
+ * accuracy grade, application factor or tip relief, so they are inputs here; gr_kv_options_default
+ * fills them with the documented assumptions. Deviations in um, as the standard writes them. */
+typedef struct {
+  double application_factor; /* K_A (default 1: the dynamic model resolves the load itself) */
+  double f_pb;               /* transverse base pitch deviation f_pb, um (the larger of the two gears) */
+  double f_falpha;           /* profile form deviation f_f_alpha, um (the larger of the two gears) */
+  double y_p;                /* running-in allowance for pitch deviation y_p (= y_alpha), um */
+  double y_f;                /* running-in allowance for profile deviation y_f, um */
+  double tip_relief;         /* C_a, um (0: no tip relief) */
+} gr_kv_options_t;
+
+typedef struct {
+  gr_iso6336_t mesh;          /* c', c_gamma_alpha, geometry: gr_mesh_iso6336 at torque K_A */
+  double tangential_force;    /* F_t = |torque| / r_p1, N (at the driver's reference circle) */
+  double line_load;           /* F_t K_A / b, N/mm */
+  double mass_per_width[2];   /* m* = J / (r_b^2 b), kg/mm, from the gears' polar inertias */
+  double reduced_mass;        /* m_red = m1* m2* / (m1* + m2*), kg/mm */
+  double resonance_speed;     /* n_E1 as driver angular speed, rad/s */
+  double resonance_rpm;       /* n_E1, rpm (N_ref: marks the main resonance on a K_v-speed plot) */
+  double speed_rpm;           /* n1, rpm */
+  double resonance_ratio;     /* N = n1 / n_E1 */
+  double n_s;                 /* N_S, lower limit of the main resonance range */
+  double total_contact_ratio; /* eps_gamma = eps_alpha + eps_beta */
+  double c_v[7];              /* C_v1 ... C_v7 */
+  double f_pb_eff, f_f_eff;   /* effective deviations f - y, um (>= 0) */
+  double b_p, b_f, b_k;       /* B_p, B_f, B_k */
+  double k_sub;               /* K = C_v1 B_p + C_v2 B_f + C_v3 B_k */
+  double kv_subcritical;      /* N K + 1 at this N */
+  double kv_resonance;        /* C_v1 B_p + C_v2 B_f + C_v4 B_k + 1 */
+  double kv_supercritical;    /* C_v5 B_p + C_v6 B_f + C_v7 */
+  const char *range;          /* "subcritical", "main resonance", "intermediate", "supercritical" */
+  double kv;                  /* K_v at this speed */
+} gr_kv_iso6336_t;
+
+/* The documented defaults: K_A = 1, ISO 1328-1:2013 tolerances of accuracy grade `grade` for the
+ * pair (f_pb taken as the single pitch tolerance f_pT, f_f_alpha as f_falphaT, the larger gear's),
+ * running-in allowances of case-hardened steel y = 0.075 f (at most 3 um), no tip relief. */
+gr_status gr_kv_options_default(const gr_gear_t *driver, const gr_gear_t *driven, int grade,
+                                gr_kv_options_t *opt, gr_error_t *err);
+
+/* K_v at driver speed `speed` (rad/s) under the driver gear's torque (N m, nonzero). Needs the gears'
+ * polar inertias (> 0). */
+gr_status gr_kv_iso6336(const gr_gear_t *driver, const gr_gear_t *driven, double torque, double speed,
+                        const gr_kv_options_t *opt, gr_kv_iso6336_t *out, gr_error_t *err);
+
 /* ---- Reduced model for time integration (src/model/reduce.c) ----
  *
  * Craig-Bampton: the coordinates q are the boundary DOF, physical and exact (both gear nodes of every

@@ -161,3 +161,141 @@ gr_status gr_mesh_iso6336(const gr_gear_t *driver, const gr_gear_t *driven, doub
   }
   return GR_OK;
 }
+
+/* ---- Dynamic factor K_v, ISO 6336-1:2019 method B (6.4) ----
+ *
+ * Equation numbers are those of ISO 6336-1:2019 clause 6.4 as we read them (2006 edition: the same
+ * formulas in 6.5.9): (6) n_E1, (7)/(8) m_red and m*, (9) N, (11)/(12) N_S, (13)/(14) K_v and K in
+ * the subcritical range, (15)-(17) B_p, B_f, B_k, (18)/(19) f_pb,eff and f_f,eff, (20) main
+ * resonance, (21) supercritical, (22) intermediate; Table 4 (C_v1 ... C_v7). docs/kv-iso6336.md
+ * writes out the seed pair by hand with these numbers (tests/model/test_kv_iso6336.c checks it).
+ *
+ * Choices:
+ * - m_red is the standard's general form from each gear's polar moment of inertia per unit face
+ *   width reduced to its base circle, m* = J* / r_b^2 (eq. (8)), with the study's own J (given, or
+ *   the annulus from the pitch circle to the bore that config derives), not the solid-disk
+ *   approximation of eq. (30) with the mean diameter d_m and the density. r_b comes from the ISO
+ *   geometry (r_p cos alpha_t), as c_gamma does.
+ * - c' and c_gamma_alpha are gr_mesh_iso6336's at the torque times K_A, i.e. with the standard's
+ *   line-load correction (F_t K_A / b / 100)^0.25 below 100 N/mm.
+ * - Below the line load 100 N/mm N_S = 0.5 + 0.35 sqrt(F_t K_A / (100 b)) (eq. (11)), else 0.85
+ *   (eq. (12)). K_v jumps at N_S by the standard's own formulas; it is continuous at 1.15 and 1.5. */
+
+/* ISO 1328-1:2013 rounding of a tolerance: to 0.1 um below 10 um, to 1 um from 10 um. */
+static double iso1328_round(double um) {
+  return um < 10.0 ? round(um * 10.0) / 10.0 : round(um);
+}
+
+gr_status gr_kv_options_default(const gr_gear_t *driver, const gr_gear_t *driven, int grade,
+                                gr_kv_options_t *opt, gr_error_t *err) {
+  if (!driver || !driven || !opt)
+    return gr_error_add(err, GR_E_INTERNAL, "ISO 6336 K_v: missing gear or options");
+  if (grade < 1 || grade > 11)
+    return gr_error_add(err, GR_E_INPUT, "ISO 6336 K_v: accuracy grade %d: ISO 1328-1 has grades 1 to 11",
+                        grade);
+  memset(opt, 0, sizeof *opt);
+  opt->application_factor = 1.0;
+  const double step = pow(sqrt(2.0), grade - 5); /* ISO 1328-1:2013: each grade sqrt(2) from grade 5 */
+  const gr_gear_t *g[2] = {driver, driven};
+  for (int i = 0; i < 2; ++i) {
+    const double mn = g[i]->normal_module * 1e3;                            /* mm */
+    const double d = g[i]->teeth * mn / cos(g[i]->helix_angle);             /* reference diameter, mm */
+    const double f_pt = iso1328_round((0.001 * d + 0.4 * mn + 5.0) * step); /* single pitch f_pT */
+    const double f_fa = iso1328_round((0.55 * mn + 5.0) * step);            /* profile form f_falphaT */
+    opt->f_pb = fmax(opt->f_pb, f_pt);
+    opt->f_falpha = fmax(opt->f_falpha, f_fa);
+  }
+  /* ISO 6336-1 running-in allowance for case-hardened or nitrided steel: y_alpha = 0.075 f, y <= 3 um
+   * (y_p = y_alpha from f_pb, y_f from f_f_alpha). */
+  opt->y_p = fmin(0.075 * opt->f_pb, 3.0);
+  opt->y_f = fmin(0.075 * opt->f_falpha, 3.0);
+  opt->tip_relief = 0.0;
+  return GR_OK;
+}
+
+gr_status gr_kv_iso6336(const gr_gear_t *driver, const gr_gear_t *driven, double torque, double speed,
+                        const gr_kv_options_t *opt, gr_kv_iso6336_t *out, gr_error_t *err) {
+  if (!driver || !driven || !opt || !out)
+    return gr_error_add(err, GR_E_INTERNAL, "ISO 6336 K_v: missing gear, options or output");
+  memset(out, 0, sizeof *out);
+  if (!(torque != 0) || !isfinite(torque))
+    return gr_error_add(err, GR_E_INPUT, "ISO 6336 K_v: needs a finite, nonzero torque (got %g N m)", torque);
+  if (!isfinite(speed))
+    return gr_error_add(err, GR_E_INPUT, "ISO 6336 K_v: speed %g rad/s is not finite", speed);
+  if (!(opt->application_factor > 0) || !(opt->f_pb >= 0) || !(opt->f_falpha >= 0) || !(opt->y_p >= 0) ||
+      !(opt->y_f >= 0) || !(opt->tip_relief >= 0))
+    return gr_error_add(err, GR_E_INPUT,
+                        "ISO 6336 K_v: K_A must be > 0 (%g) and f_pb, f_f_alpha, y_p, y_f, C_a >= 0 "
+                        "(%g, %g, %g, %g, %g um)",
+                        opt->application_factor, opt->f_pb, opt->f_falpha, opt->y_p, opt->y_f,
+                        opt->tip_relief);
+  const gr_gear_t *g[2] = {driver, driven};
+  for (int i = 0; i < 2; ++i)
+    if (!(g[i]->polar_inertia > 0))
+      return gr_error_add(err, GR_E_INPUT, "ISO 6336 K_v: gear %s needs a polar inertia > 0 (got %g kg m^2)",
+                          g[i]->name, g[i]->polar_inertia);
+  gr_status st = gr_mesh_iso6336(driver, driven, torque * opt->application_factor, 0, &out->mesh, err);
+  if (st != GR_OK)
+    return st;
+  const gr_iso6336_t *iso = &out->mesh;
+  const double b_mm = iso->face_width * 1e3;
+  out->tangential_force = fabs(torque) / iso->pitch_radius[0];
+  out->line_load = out->tangential_force * opt->application_factor / b_mm; /* F_t K_A / b, N/mm */
+
+  /* eq. (8): m* = J* / r_b^2 per unit face width (kg/mm); eq. (7): m_red = m1* m2* / (m1* + m2*). */
+  for (int i = 0; i < 2; ++i)
+    out->mass_per_width[i] = g[i]->polar_inertia / (iso->base_radius[i] * iso->base_radius[i]) / b_mm;
+  out->reduced_mass =
+      out->mass_per_width[0] * out->mass_per_width[1] / (out->mass_per_width[0] + out->mass_per_width[1]);
+
+  /* eq. (6): n_E1 = 30000 / (pi z1) sqrt(c_gamma_alpha / m_red), rpm, c_gamma_alpha in N/(mm um). */
+  const double z1 = driver->teeth;
+  out->resonance_rpm = 30000.0 / (GR_PI * z1) * sqrt(iso->c_gamma_alpha / out->reduced_mass);
+  out->resonance_speed = out->resonance_rpm * GR_PI / 30.0;
+  out->speed_rpm = fabs(speed) * 30.0 / GR_PI;
+  out->resonance_ratio = out->speed_rpm / out->resonance_rpm; /* eq. (9) */
+
+  /* eq. (11), (12) */
+  out->n_s = out->line_load < 100.0 ? 0.5 + 0.35 * sqrt(out->line_load / 100.0) : 0.85;
+
+  /* Table 4: C_v1 ... C_v7 from the total contact ratio eps_gamma = eps_alpha + eps_beta. */
+  const double eg = iso->transverse_contact_ratio + iso->overlap_ratio;
+  out->total_contact_ratio = eg;
+  double *cv = out->c_v;
+  cv[0] = 0.32;
+  cv[1] = eg <= 2.0 ? 0.34 : 0.57 / (eg - 0.3);
+  cv[2] = eg <= 2.0 ? 0.23 : 0.096 / (eg - 1.56);
+  cv[3] = eg <= 2.0 ? 0.90 : (0.57 - 0.05 * eg) / (eg - 1.44);
+  cv[4] = 0.47;
+  cv[5] = eg <= 2.0 ? 0.47 : 0.12 / (eg - 1.74);
+  cv[6] = eg <= 1.5 ? 0.75 : (eg <= 2.5 ? 0.125 * sin(GR_PI * (eg - 2.0)) + 0.875 : 1.0);
+
+  /* eq. (18), (19): effective deviations after running-in. */
+  out->f_pb_eff = fmax(opt->f_pb - opt->y_p, 0.0);
+  out->f_f_eff = fmax(opt->f_falpha - opt->y_f, 0.0);
+  /* eq. (15)-(17), c' in N/(mm um), deviations in um, line load in N/mm. */
+  const double w = out->line_load, cp = iso->c_prime;
+  out->b_p = cp * out->f_pb_eff / w;
+  out->b_f = cp * out->f_f_eff / w;
+  out->b_k = fabs(1.0 - cp * opt->tip_relief / w);
+
+  out->k_sub = cv[0] * out->b_p + cv[1] * out->b_f + cv[2] * out->b_k; /* eq. (14) */
+  const double N = out->resonance_ratio;
+  out->kv_subcritical = N * out->k_sub + 1.0;                                       /* eq. (13) */
+  out->kv_resonance = cv[0] * out->b_p + cv[1] * out->b_f + cv[3] * out->b_k + 1.0; /* eq. (20) */
+  out->kv_supercritical = cv[4] * out->b_p + cv[5] * out->b_f + cv[6];              /* eq. (21) */
+  if (N <= out->n_s) {
+    out->range = "subcritical";
+    out->kv = out->kv_subcritical;
+  } else if (N <= 1.15) {
+    out->range = "main resonance";
+    out->kv = out->kv_resonance;
+  } else if (N < 1.5) {
+    out->range = "intermediate"; /* eq. (22): linear between K_v(1.15) and K_v(1.5) */
+    out->kv = out->kv_supercritical + (out->kv_resonance - out->kv_supercritical) / 0.35 * (1.5 - N);
+  } else {
+    out->range = "supercritical";
+    out->kv = out->kv_supercritical;
+  }
+  return GR_OK;
+}
