@@ -39,9 +39,13 @@ typedef struct {
   double f_hz;     /* undamped natural frequency |lambda| / 2 pi */
   double wn_rad_s; /* |lambda| */
   double wd_rad_s; /* damped frequency Im(lambda) >= 0 */
-  double zeta;     /* -Re(lambda) / |lambda| */
+  double zeta;     /* -Re(lambda) / |lambda|; exactly 0 when |zeta| <= zeta_accuracy */
   double log_dec;  /* 2 pi zeta / sqrt(1 - zeta^2); INFINITY when overdamped */
-  bool rigid;      /* rigid-body mode */
+  /* Estimated bound on the eigensolver's error in zeta: 64 eps ||A||_1 / |lambda| for the state matrix
+   * A the solver worked on, condition number 1 assumed (docs/model.md, "Damping ratios and their
+   * accuracy"); 0 for a rigid-body mode. */
+  double zeta_accuracy;
+  bool rigid; /* rigid-body mode */
   gr_whirl whirl;
   gr_mode_kind kind;
   double share_lateral, share_torsional, share_axial; /* kinetic-energy shares, sum 1 */

@@ -19,6 +19,7 @@ static json_t *mode_json(const gr_mode_t *m) {
   json_object_set_new(o, "wd_rad_s", json_real(m->wd_rad_s));
   json_object_set_new(o, "zeta", json_real(m->zeta));
   json_object_set_new(o, "log_dec", isfinite(m->log_dec) ? json_real(m->log_dec) : json_null());
+  json_object_set_new(o, "damping_accuracy", json_real(m->zeta_accuracy));
   json_object_set_new(o, "whirl", json_string(gr_whirl_name(m->whirl)));
   json_object_set_new(o, "kind", json_string(gr_mode_kind_name(m->kind)));
   json_object_set_new(o, "rigid", json_boolean(m->rigid));

@@ -16,6 +16,7 @@
 #include "modal_internal.h"
 
 #include <cblas.h>
+#include <float.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -52,6 +53,10 @@
  * the gyroscopic disk returned 1023.87 rad/s instead of 739.28 at 487.5 rad/s (and dhsein failed to
  * converge there). The unbalanced retry is exact. */
 #define GR_BACKWARD_ERROR_MAX 1e-9
+/* The backward error assumed for the damping-ratio accuracy (zeta_accuracy): 64 machine epsilons,
+ * 1.4e-14, above the largest measured above (4e-15 on every example study) with room for larger
+ * models; far below GR_BACKWARD_ERROR_MAX, which only catches faulty arithmetic. */
+#define GR_ZETA_ETA (64.0 * DBL_EPSILON)
 /* Partial solves (Campbell): candidates beyond the n_low lowest non-rigid modes. */
 #define GR_EXTRA_MODES 4
 /* Damping ratio from which a root counts as overdamped (see sparse_eigen). */
@@ -686,12 +691,43 @@ static void split_degenerate_pair(const gr__modal_ctx_t *ctx, double complex *p0
   }
 }
 
+/* Accuracy of a computed damping ratio (gr_mode_t.zeta_accuracy; docs/model.md, "Damping ratios and
+ * their accuracy"). The eigenvalues come from backward-stable solvers: a dense QR (dhseqr, dgeevx,
+ * dgeev) returns the exact eigenvalues of A + E with ||E|| ~ eps ||A|| for the (balanced) state matrix A
+ * it works on, so, for an eigenvalue of condition number 1/s, |d lambda| <= eps ||A|| / s (LAPACK
+ * Users' Guide, 4.8: the bound EERRBD = EPSMCH ABNRM / RCONDE). Shift-invert Arnoldi finds the
+ * eigenvalues theta = 1 / (lambda - sigma) of (A - sigma I)^-1 to about eps ||(A - sigma I)^-1||, which
+ * is at least theta_max = the largest |theta| found, so |d lambda| = |d theta| / |theta|^2 ~
+ * eps theta_max |lambda - sigma|^2. The condition numbers are not computed (that needs the left
+ * eigenvectors, doubling the cost); s = 1 is assumed and GR_ZETA_ETA = 64 eps stands in for eps, as
+ * margin for it and for the solvers' growth factors. zeta = -Re(lambda) / |lambda| then moves by at
+ * most |d lambda| / |lambda|:
+ *   dense and projected paths:  zeta_accuracy = 64 eps ||A||_1 / |lambda|,
+ *   sparse path:                zeta_accuracy = 64 eps theta_max |lambda - sigma|^2 / |lambda|.
+ * The projected path takes the norm of its unbalanced projected state matrix (dgeev balances inside;
+ * the balanced norm is smaller, so this is the larger bound), and its projection error
+ * (gr_modes_t.error_bound) is reported apart, not folded in. Observed on friswell-5.9.1 (undamped,
+ * 0 rpm... 4000 rpm): |zeta| of round-off 2.4e-13 at most where this bound is ~1e-11. */
+static double zeta_accuracy(const gr__modal_ctx_t *ctx, double complex lambda) {
+  const double al = cabs(lambda);
+  if (!(al > 0.0))
+    return 0.0;
+  if (ctx->acc_shift_invert) {
+    const double d = cabs(lambda - ctx->acc_shift);
+    return GR_ZETA_ETA * ctx->acc_theta * d * d / al;
+  }
+  return GR_ZETA_ETA * ctx->acc_norm / al;
+}
+
+/* m->zeta_accuracy is set before: a |zeta| within it is reported as exactly 0. */
 static void fill_mode_numbers(gr_mode_t *m, double complex lambda) {
   m->lambda = lambda;
   m->wn_rad_s = cabs(lambda);
   m->wd_rad_s = fabs(cimag(lambda));
   m->f_hz = m->wn_rad_s / GR_TWO_PI;
   m->zeta = m->wn_rad_s > 0.0 ? -creal(lambda) / m->wn_rad_s : 0.0;
+  if (fabs(m->zeta) <= m->zeta_accuracy)
+    m->zeta = 0.0; /* below what the eigensolver resolves: no sign to read */
   if (fabs(m->zeta) >= 1.0)
     m->log_dec = copysign(INFINITY, m->zeta); /* overdamped, or a statically unstable real root */
   else
@@ -707,6 +743,8 @@ static int partial_eigen(gr__modal_ctx_t *ctx, double speed, size_t n_low, char 
   *st = GR_OK;
   build_state(ctx, speed);
   info = LAPACKE_dgebal_work(LAPACK_COL_MAJOR, balance, lns, ctx->A, lns, &ilo, &ihi, ctx->scale);
+  ctx->acc_shift_invert = false;
+  ctx->acc_norm = LAPACKE_dlange_work(LAPACK_COL_MAJOR, '1', lns, lns, ctx->A, lns, NULL);
   if (info == 0)
     info = LAPACKE_dgehrd_work(LAPACK_COL_MAJOR, lns, ilo, ihi, ctx->A, lns, ctx->tau, ctx->work, ctx->lwork);
   if (info != 0) {
@@ -783,6 +821,8 @@ static gr_status full_eigen(gr__modal_ctx_t *ctx, double speed, char balance, ca
     return gr_error_add(err, GR_E_NUMERIC,
                         "modal: eigenvalue solve failed at %.6g rpm (LAPACK dgeev info %d)", rpm(speed),
                         (int)info);
+  ctx->acc_shift_invert = false;
+  ctx->acc_norm = abnrm; /* the balanced matrix's 1-norm */
   size_t m_all;
   size_t k0 = gather(ctx, cand, &m_all);
   *first = k0;
@@ -893,6 +933,11 @@ static gr_status sparse_eigen(gr__modal_ctx_t *ctx, double speed, size_t want, d
     if (st != GR_OK)
       return st;
     size_t m = sparse_candidates(ctx, &res, cand);
+    ctx->acc_shift_invert = true;
+    ctx->acc_shift = res.shift;
+    ctx->acc_theta = 0.0;
+    for (size_t j = 0; j < res.n; j++)
+      ctx->acc_theta = fmax(ctx->acc_theta, cabs(CMPLX(res.dr[j], res.di[j])));
     double complete = res.radius - fabs(res.shift);
     const size_t k0 = first_flexible(ctx, cand, m, &complete);
     size_t m_ok = k0;
@@ -959,6 +1004,9 @@ static gr_status projected_eigen(gr__modal_ctx_t *ctx, double speed, size_t want
   }
   double *A = ctx->pA, *vr = ctx->pvr, *wr = ctx->pwr, *wi = ctx->pwi;
   projected_state(f, speed, A);
+  ctx->acc_shift_invert = false;
+  ctx->acc_norm =
+      LAPACKE_dlange_work(LAPACK_COL_MAJOR, '1', (lapack_int)d, (lapack_int)d, A, (lapack_int)d, NULL);
   lapack_int info = LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'V', (lapack_int)d, A, (lapack_int)d, wr, wi, NULL,
                                   1, vr, (lapack_int)d);
   if (info != 0)
@@ -1162,12 +1210,14 @@ gr_status gr__modal_ctx_solve(gr__modal_ctx_t *ctx, double speed, size_t n_low, 
     m->number = k < ctx->n_rb ? 0 : k - ctx->n_rb + 1;
     energy_shares(ctx, phi, m);
     if (k < ctx->n_rb) {
+      m->zeta_accuracy = 0.0;
       fill_mode_numbers(m, 0.0);
       m->rigid = true;
       m->kind = GR_KIND_RIGID;
       m->whirl = GR_WHIRL_NONE;
       m->log_dec = 0.0;
     } else {
+      m->zeta_accuracy = zeta_accuracy(ctx, cand[first + k - ctx->n_rb].lambda);
       fill_mode_numbers(m, cand[first + k - ctx->n_rb].lambda);
       m->whirl = classify_whirl(ctx, phi, m->share_lateral);
     }
@@ -1176,6 +1226,7 @@ gr_status gr__modal_ctx_solve(gr__modal_ctx_t *ctx, double speed, size_t n_low, 
   return GR_OK;
 }
 
+/* m keeps the zeta_accuracy of the solve that found lambda. */
 void gr__modal_describe(gr__modal_ctx_t *ctx, double complex *phi, double complex lambda, gr_mode_t *m) {
   normalise(phi, ctx->n);
   m->rigid = false;

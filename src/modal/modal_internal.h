@@ -135,6 +135,12 @@ typedef struct {
   lapack_int *ifail;
 
   double norm_k, norm_c, norm_g; /* Frobenius norms of M^-1 K, M^-1 C, M^-1 G (backward errors) */
+  /* The last solve's eigenvalue accuracy scale (modal.c, zeta_accuracy): the 1-norm of the (balanced)
+   * state matrix a dense QR worked on, or, after a shift-invert solve, its shift and the largest
+   * |1 / (lambda - shift)| found. */
+  double acc_norm;
+  bool acc_shift_invert;
+  double acc_shift, acc_theta;
 
   size_t n_rb;   /* dimension of the null space of K relative to M */
   double *rigid; /* n x n_rb M-orthonormal basis of that null space */

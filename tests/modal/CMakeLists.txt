@@ -9,3 +9,7 @@ target_link_libraries(modal_perf PRIVATE gr_modal ${GR_LIBM})
 gr_test(test_modal_sparse SOURCES test_modal_sparse.c LIBS gr_study gr_config gr_modal gr_model)
 target_include_directories(test_modal_sparse PRIVATE ${PROJECT_SOURCE_DIR}/src/modal)
 set_tests_properties(test_modal_sparse PROPERTIES LABELS heavy)
+
+# Damping ratios below the eigensolver's accuracy are 0 (friswell-5.9.1 undamped, seed-baseline damped).
+gr_test(test_modal_damping SOURCES test_modal_damping.c LIBS gr_study gr_config gr_modal gr_model)
+target_include_directories(test_modal_damping PRIVATE ${PROJECT_SOURCE_DIR}/src/modal)
