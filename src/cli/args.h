@@ -21,6 +21,12 @@ typedef struct {
 
 typedef struct {
   gr_cli_common_t c;
+  double from, to, step;
+  bool have_from, have_to, have_step;
+} kv_args_t;
+
+typedef struct {
+  gr_cli_common_t c;
   const char *shapes;
   double speed;
   bool speed_given;

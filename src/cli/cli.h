@@ -27,6 +27,7 @@ typedef struct {
 int gr_cli_check(int argc, char **argv);
 int gr_cli_modes(int argc, char **argv);
 int gr_cli_campbell(int argc, char **argv);
+int gr_cli_kv(int argc, char **argv);
 int gr_cli_static(int argc, char **argv);
 int gr_cli_run(int argc, char **argv);
 int gr_cli_simulate(int argc, char **argv);
@@ -40,6 +41,7 @@ int gr_cli_mesh(int argc, char **argv);
 extern const gr_cli_spec_t gr_cli_check_spec;
 extern const gr_cli_spec_t gr_cli_modes_spec;
 extern const gr_cli_spec_t gr_cli_campbell_spec;
+extern const gr_cli_spec_t gr_cli_kv_spec;
 extern const gr_cli_spec_t gr_cli_static_spec;
 extern const gr_cli_spec_t gr_cli_run_spec;
 extern const gr_cli_spec_t gr_cli_simulate_spec;

@@ -272,7 +272,8 @@ const gr_cli_spec_t gr_cli_modes_spec = {
     .n_options = sizeof modes_options / sizeof modes_options[0],
     .trailer =
         "JSON: {\"speed_rpm\", \"modes\": [{\"index\", \"f_hz\", \"wn_rad_s\", \"wd_rad_s\", \"zeta\",\n"
-        "\"log_dec\", \"whirl\", \"kind\", \"rigid\", ...}]}\n"
+        "\"log_dec\", \"damping_accuracy\", \"whirl\", \"kind\", \"rigid\", ...}]}. damping_accuracy is the\n"
+        "eigensolver's accuracy in zeta (docs/model.md); a |zeta| within it is reported as exactly 0.\n"
         "\n"
         "Example: gearrotor modes examples/seed-baseline.yaml --speed 3000 --count 8\n",
     .min_files = 1,
@@ -507,3 +508,35 @@ const gr_cli_spec_t gr_cli_sweep_spec = {
     .max_files = 1,
     .binds = sweep_binds,
     .n_binds = sizeof sweep_binds / sizeof sweep_binds[0]};
+
+static const gr_opt_id kv_options[] = {GR_OPT_SPEED_FROM, GR_OPT_SPEED_TO, GR_OPT_SPEED_STEP, GR_OPT_JSON,
+                                       GR_OPT_SET};
+
+static const gr_cli_bind_t kv_binds[] = {
+    GR_BIND_DOUBLE_GIVEN(kv_args_t, GR_OPT_SPEED_FROM, from, have_from),
+    GR_BIND_DOUBLE_GIVEN(kv_args_t, GR_OPT_SPEED_TO, to, have_to),
+    GR_BIND_DOUBLE_GIVEN(kv_args_t, GR_OPT_SPEED_STEP, step, have_step),
+};
+
+const gr_cli_spec_t gr_cli_kv_spec = {
+    .name = "kv",
+    .usage = "Usage: gearrotor kv FILE [--from RPM] [--to RPM] [--step RPM] [--json] [--set KEY=VALUE ...]\n"
+             "\n"
+             "Dynamic factor K_v of every gear mesh by ISO 6336-1:2019 method B against the driver speed,\n"
+             "under the study's drive torque: the resonance speed n_E1 (N_ref, in rpm of the mesh's driving\n"
+             "gear), the resonance ratio N, its range (subcritical, main resonance, intermediate,\n"
+             "supercritical) and K_v. The reduced mass comes from the gears' own polar inertias.\n"
+             "\n",
+    .options = kv_options,
+    .n_options = sizeof kv_options / sizeof kv_options[0],
+    .trailer = "The range defaults to 0 to 1.6 n_E1 in 100 steps. Assumed (the study has no keys for them):\n"
+               "ISO 1328-1:2013 accuracy grade 6, application factor K_A = 1, running-in of case-hardened\n"
+               "steel, no tip relief (docs/kv-iso6336.md).\n"
+               "\n"
+               "Exit status: 0 success, 2 bad input or usage, 3 numerical failure, 4 I/O error.\n"
+               "\n"
+               "Example: gearrotor kv examples/seed-baseline.yaml --from 500 --to 9000 --step 500\n",
+    .min_files = 1,
+    .max_files = 1,
+    .binds = kv_binds,
+    .n_binds = sizeof kv_binds / sizeof kv_binds[0]};

@@ -89,7 +89,8 @@ static void test_modes_json(void **state) {
   size_t i;
   json_t *m;
   json_array_foreach(modes, i, m) {
-    const char *keys[] = {"index", "f_hz", "wn_rad_s", "wd_rad_s", "zeta", "whirl", "kind", "rigid"};
+    const char *keys[] = {"index", "f_hz", "wn_rad_s", "wd_rad_s", "zeta", "damping_accuracy",
+                          "whirl", "kind", "rigid"};
     for (size_t k = 0; k < sizeof keys / sizeof keys[0]; ++k)
       assert_non_null(json_object_get(m, keys[k]));
     const double f = json_number_value(json_object_get(m, "f_hz"));
@@ -104,6 +105,36 @@ static void test_modes_json(void **state) {
   assert_false(json_is_true(json_object_get(json_array_get(modes, 1), "rigid")));
   json_decref(root);
   free(r.out);
+}
+
+/* gearrotor kv: the seed pair's n_E1 and K_v of docs/kv-iso6336.md; bad ranges and a study without a
+ * mesh exit 2. */
+static void test_kv(void **state) {
+  (void)state;
+  run_t r = run("kv " EXAMPLE("seed-baseline.yaml") " --from 1000 --to 9000 --step 8000 --json");
+  assert_int_equal(r.status, 0);
+  json_error_t e;
+  json_t *root = json_loads(r.out, 0, &e);
+  assert_non_null(root);
+  json_t *m = json_array_get(json_object_get(root, "meshes"), 0);
+  assert_true(fabs(json_number_value(json_object_get(m, "n_ref_rpm")) - 5486.58) < 0.01);
+  assert_true(fabs(json_number_value(json_object_get(m, "n_s")) - 0.719006) < 1e-6);
+  json_t *pts = json_object_get(m, "points");
+  assert_int_equal(json_array_size(pts), 2);
+  assert_true(fabs(json_number_value(json_object_get(json_array_get(pts, 0), "kv")) - 1.27566) < 1e-5);
+  assert_true(fabs(json_number_value(json_object_get(json_array_get(pts, 1), "kv")) - 2.52833) < 1e-5);
+  assert_string_equal(json_string_value(json_object_get(json_array_get(pts, 1), "range")), "supercritical");
+  json_decref(root);
+  free(r.out);
+  const char *bad[] = {"kv " EXAMPLE("seed-baseline.yaml") " --from 3000 --to 1000",
+                       "kv " EXAMPLE("seed-baseline.yaml") " --step 0", "kv " EXAMPLE("friswell-5.9.1.yaml"),
+                       "kv"};
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
+    r = run(bad[i]);
+    if (r.status != 2)
+      fail_msg("'%s' exited %d", bad[i], r.status);
+    free(r.out);
+  }
 }
 
 static void test_campbell_json(void **state) {
@@ -432,7 +463,7 @@ static void test_run_set(void **state) {
 static void test_help_common_options(void **state) {
   (void)state;
   const char *with_set[] = {"run",   "check",  "modes",    "campbell", "static", "simulate",
-                            "sweep", "render", "lyapunov", "continue", "mesh"};
+                            "sweep", "render", "lyapunov", "continue", "mesh",   "kv"};
   for (size_t i = 0; i < sizeof with_set / sizeof with_set[0]; ++i) {
     char args[64];
     snprintf(args, sizeof args, "%s --help", with_set[i]);
@@ -617,6 +648,7 @@ int main(void) {
       cmocka_unit_test(test_usage_errors),
       cmocka_unit_test(test_modes_json),
       cmocka_unit_test(test_campbell_json),
+      cmocka_unit_test(test_kv),
       cmocka_unit_test(test_check_examples),
       cmocka_unit_test(test_simulate),
       cmocka_unit_test(test_analyze),
