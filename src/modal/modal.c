@@ -706,8 +706,8 @@ static void split_degenerate_pair(const gr__modal_ctx_t *ctx, double complex *p0
  *   sparse path:                zeta_accuracy = 64 eps theta_max |lambda - sigma|^2 / |lambda|.
  * The projected path takes the norm of its unbalanced projected state matrix (dgeev balances inside;
  * the balanced norm is smaller, so this is the larger bound), and its projection error
- * (gr_modes_t.error_bound) is reported apart, not folded in. Observed on friswell-5.9.1 (undamped,
- * 0 rpm... 4000 rpm): |zeta| of round-off 2.4e-13 at most where this bound is ~1e-11. */
+ * (gr_modes_t.error_bound) is reported apart, not folded in. Observed on friswell-5.9.1 (undamped, at
+ * 4000 rpm): a round-off |zeta| of 2.4e-13 at most, where this bound is 1.3e-11. */
 static double zeta_accuracy(const gr__modal_ctx_t *ctx, double complex lambda) {
   const double al = cabs(lambda);
   if (!(al > 0.0))
