@@ -12,3 +12,6 @@ set_tests_properties(test_modal_sparse PROPERTIES LABELS heavy)
 
 # Linear forced response: the Jeffcott rotor's closed form, half-power AF, FRFs of the seed system.
 gr_test(test_modal_forced SOURCES test_forced.c fixture.c LIBS gr_study gr_config gr_modal gr_model)
+# Damping ratios below the eigensolver's accuracy are 0 (friswell-5.9.1 undamped, seed-baseline damped).
+gr_test(test_modal_damping SOURCES test_modal_damping.c LIBS gr_study gr_config gr_modal gr_model)
+target_include_directories(test_modal_damping PRIVATE ${PROJECT_SOURCE_DIR}/src/modal)
