@@ -63,6 +63,11 @@ double gr_gear_orbit_period(const gr_gear_orbit_t *g, double p);
 gr_status gr_gear_orbit_start(gr_gear_orbit_t *g, double p, double transient_revs, double *y_out,
                               gr_error_t *err);
 
+/* As gr_gear_orbit_start, from the physical state x, v (the full model's n_dof each) instead of the static
+ * equilibrium: the start of a shooting that continues a time response which Newton could not follow. */
+gr_status gr_gear_orbit_advance(gr_gear_orbit_t *g, double p, const double *x, const double *v, double revs,
+                                double *y_out, gr_error_t *err);
+
 /* The orbit state y (problem n) of the physical state x, v (the full model's n_dof each) at p, and the
  * problem's state scales set from it: the guess of a shooting that continues a time response. */
 gr_status gr_gear_orbit_state_of(gr_gear_orbit_t *g, double p, const double *x, const double *v, double *y,

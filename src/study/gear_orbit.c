@@ -344,8 +344,10 @@ static void to_orbit_state(gr_gear_orbit_t *g, const double *x, const double *v,
   set_scales(g, y);
 }
 
-gr_status gr_gear_orbit_start(gr_gear_orbit_t *g, double p, double transient_revs, double *y_out,
-                              gr_error_t *err) {
+/* The time response over transient_revs (whole forcing periods) from x, v, or from the static
+ * equilibrium without them, in the orbit state. */
+static gr_status run_from(gr_gear_orbit_t *g, double p, const double *x, const double *v,
+                          double transient_revs, double *y_out, gr_error_t *err) {
   gr_status st = ensure(g, p, err);
   if (st != GR_OK)
     return st;
@@ -359,6 +361,8 @@ gr_status gr_gear_orbit_start(gr_gear_orbit_t *g, double p, double transient_rev
   req.transient_revs = fmax(0.0, ceil(transient_revs / P) * P - P);
   req.revs = P;
   req.samples_per_rev = 4;
+  req.x0 = x;
+  req.v0 = v;
   gr_simulation_t sim;
   memset(&sim, 0, sizeof sim);
   /* gr_simulate takes the full model (and integrates its reduced one where it has it). */
@@ -369,6 +373,16 @@ gr_status gr_gear_orbit_start(gr_gear_orbit_t *g, double p, double transient_rev
   to_orbit_state(g, sim.x_final, sim.v_final, y_out);
   gr_simulation_free(&sim);
   return GR_OK;
+}
+
+gr_status gr_gear_orbit_start(gr_gear_orbit_t *g, double p, double transient_revs, double *y_out,
+                              gr_error_t *err) {
+  return run_from(g, p, NULL, NULL, transient_revs, y_out, err);
+}
+
+gr_status gr_gear_orbit_advance(gr_gear_orbit_t *g, double p, const double *x, const double *v, double revs,
+                                double *y_out, gr_error_t *err) {
+  return run_from(g, p, x, v, revs, y_out, err);
 }
 
 gr_status gr_gear_orbit_state_of(gr_gear_orbit_t *g, double p, const double *x, const double *v, double *y,

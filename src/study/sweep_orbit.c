@@ -178,9 +178,9 @@ static gr_status guess_orbit(gr_gear_orbit_t *g, double speed, const double *y_s
  * reason when it is not. transient_periods is what the simulation would integrate after the short time
  * response, static_periods after the static equilibrium. */
 static gr_status shoot(gr_gear_orbit_t *g, double speed, const double *x, const double *v, size_t periods,
-                       const gr__orbit_memo_t *memo, double transient_periods, double static_periods,
-                       gr_orbit_point_t *orbit, bool *guessed, bool *taken, double *probe_left, char *why,
-                       size_t why_len, gr_error_t *err) {
+                       const gr__orbit_memo_t *memo, bool run_in, double transient_periods,
+                       double static_periods, gr_orbit_point_t *orbit, bool *guessed, bool *taken,
+                       double *probe_left, char *why, size_t why_len, gr_error_t *err) {
   const gr_orbit_problem_t *pb = gr_gear_orbit_problem(g);
   const size_t n = pb->n;
   *guessed = false;
@@ -198,22 +198,24 @@ static gr_status shoot(gr_gear_orbit_t *g, double speed, const double *x, const 
     if (st == GR_OK)
       st = guess_orbit(g, speed, y, orbit, guessed, yg, err);
   } else {
-    st = x ? gr_gear_orbit_state_of(g, speed, x, v, y, err)
-           : gr_gear_orbit_start(g, speed, START_REVS, y, err);
+    st = x && run_in ? gr_gear_orbit_advance(g, speed, x, v, START_REVS, y, err)
+         : x         ? gr_gear_orbit_state_of(g, speed, x, v, y, err)
+                     : gr_gear_orbit_start(g, speed, START_REVS, y, err);
     if (st == GR_OK)
       memcpy(yg, y, n * sizeof *yg);
   }
+  const bool continued = x && !run_in; /* Newton starts at the previous point's state */
   if (st != GR_OK) {
     GR_FREE_ALL(y, yg);
     return st;
   }
   if (!*guessed) {
     const bool chord =
-        x && memo->mono && memo->n == n && memo->periods == periods && memo->basis == basis_of(g);
+        continued && memo->mono && memo->n == n && memo->periods == periods && memo->basis == basis_of(g);
     const gr_orbit_newton_t newton = {.tol = 1e-9,
-                                      .max_iter = chord ? CHORD_ITERATIONS
-                                                  : x   ? CONTINUED_ITERATIONS
-                                                        : START_ITERATIONS,
+                                      .max_iter = chord       ? CHORD_ITERATIONS
+                                                  : continued ? CONTINUED_ITERATIONS
+                                                              : START_ITERATIONS,
                                       .mono_guess = chord ? memo->mono : NULL};
     st = gr_orbit_shoot(pb, periods, speed, yg, &newton, orbit, err);
   }
@@ -400,25 +402,41 @@ gr_status gr__sweep_orbit_point(const gr_study_t *study, const gr_model_t *model
    * gone, is tried with the other. */
   size_t n_per = memo->periods == 2 ? 2 : 1;
   double probe_left = INFINITY;
-  for (int tries = 0; st == GR_OK && tries < 2; ++tries) {
+  const double after_start = fmax(sr->transient_revs - START_REVS, 1.0) / least;
+  bool run_in = false, switched = false;
+  for (int tries = 0; st == GR_OK && tries < 3; ++tries) {
     gr_orbit_point_free(&orbit);
     gr_error_init(&err);
     /* The other period is shot from a fresh start: from the continued state, Newton for the orbit of
      * two periods finds the unstable one-period orbit again, run twice (at 5500 rpm with 10 um of
      * transmission error, max |mu| 1.14, then 1.30 = 1.14^2), where a short time response from the
      * static equilibrium has already left it for the attracting orbit of two mesh periods. */
-    const bool fresh = tries > 0;
-    st = shoot(g, sr->speed, fresh ? NULL : sr->x0, sr->v0, n_per, memo,
-               fresh ? fmax(sr->transient_revs - START_REVS, 1.0) / least : transient_periods, static_periods,
-               &orbit, &guessed, taken, &probe_left, why, sizeof why, &err);
+    const bool fresh = tries > 0 && !run_in;
+    st = shoot(g, sr->speed, fresh ? NULL : sr->x0, sr->v0, n_per, memo, run_in,
+               fresh || run_in ? after_start : transient_periods, static_periods, &orbit, &guessed, taken,
+               &probe_left, why, sizeof why, &err);
     if (st == GR_OK)
       st = remember(memo, g, &orbit, &err);
-    const bool other = st == GR_OK ? (!*taken && (n_per == 2 || doubling(&orbit))) : (n_per == 2);
-    if (st == GR_E_NOMEM || *taken || !other)
+    if (st == GR_E_NOMEM || *taken)
       break;
-    if (st != GR_OK && st != GR_E_NOMEM)
+    /* Newton could not follow the orbit from the previous point's state (at 4000 rpm with 10 um of
+     * transmission error, continued from 3500 rpm, where the teeth begin to separate: 24 iterations,
+     * residual 0.78, and the point then simulated 300 revolutions, most of the sweep's time). The same
+     * trajectory, START_REVS on, is nearer the orbit: Newton starts there once more, and the rest of
+     * the transient is judged from there, as for a fresh start. */
+    const bool long_period = gr_gear_orbit_problem(g)->sub_periods > 1 && n_per == 1;
+    if (st != GR_OK && tries == 0 && sr->x0 && !long_period) {
       st = GR_OK;
+      run_in = true;
+      continue;
+    }
+    run_in = false;
+    const bool other = st == GR_OK ? (n_per == 2 || doubling(&orbit)) : (n_per == 2);
+    if (!other || switched)
+      break;
+    st = GR_OK;
     n_per = 3 - n_per;
+    switched = true;
   }
   const size_t cycle = st == GR_OK && *taken ? record_cycle((double)n_per * least, section_revs) : 0;
   const size_t spr = (size_t)sr->samples_per_rev;
@@ -515,13 +533,16 @@ gr_status gr__sweep_orbit_point(const gr_study_t *study, const gr_model_t *model
              orbit.max_abs_mu, corrections ? " (corrected)" : "", closure);
   } else if (*taken) {
     *strobe_period = cycle;
+    char from[96] = "";
+    if (run_in)
+      snprintf(from, sizeof from, " from the previous point's state run on %g revolutions", START_REVS);
     snprintf(note, note_len,
-             "orbit of %zu %s by shooting: max |mu| %.4f, %zu Newton steps; record = its cycle "
+             "orbit of %zu %s by shooting: max |mu| %.4f, %zu Newton steps%s; record = its cycle "
              "repeated",
              n_per,
              least < 1 ? (n_per > 1 ? "mesh periods" : "mesh period")
                        : (n_per > 1 ? "forcing periods" : "forcing period"),
-             orbit.max_abs_mu, orbit.iterations);
+             orbit.max_abs_mu, orbit.iterations, from);
   } else if (st == GR_OK) {
     snprintf(note, note_len, "simulated (%s)", why);
   } else {

@@ -428,6 +428,38 @@ static void test_orbit_path_doubles_and_gives_way(void **state) {
   gr_study_free(&study);
 }
 
+/* With 10 um of transmission error the teeth begin to separate near 4000 rpm: continued from the orbit at
+ * 3500 rpm, Newton does not converge, and the point is shot again from the previous point's state run on
+ * a short time response (the same trajectory as the simulation's), not simulated for its whole
+ * transient. The same label, samples and RMS as 200 simulated revolutions, within 1 % of the
+ * peak-to-peak, as in test_orbit_path_agrees_with_simulation. */
+static void test_orbit_path_runs_in_where_newton_cannot_follow(void **state) {
+  (void)state;
+  gr_study_t study;
+  gr_model_t model;
+  load_paper(&study, &model, 10e-6);
+  gr_sweep_t fast, ref;
+  run_method(&study, &model, 3500, 4000, 500, GR_SWEEP_METHOD_AUTO, &fast);
+  run_method(&study, &model, 3500, 4000, 500, GR_SWEEP_METHOD_SIMULATE, &ref);
+  print_message("4000 rpm: auto %s\n", fast.points[1].evidence);
+  assert_true(fast.points[0].from_orbit);
+  assert_true(fast.points[1].from_orbit);
+  assert_non_null(strstr(fast.points[1].evidence, "from the previous point's state run on 2 revolutions"));
+  for (size_t k = 0; k < 2; ++k) {
+    const gr_sweep_point_t *f = &fast.points[k], *r = &ref.points[k];
+    assert_int_equal(f->label, r->label);
+    assert_int_equal(f->period, r->period);
+    assert_int_equal(f->n_strobe, r->n_strobe);
+    for (size_t i = 0; i < f->n_strobe; ++i)
+      assert_true(fabs(f->strobe[i] - r->strobe[i]) <= 0.01 * r->peak_to_peak);
+    assert_true(fabs(f->rms - r->rms) <= 0.01 * r->peak_to_peak);
+  }
+  gr_sweep_free(&fast);
+  gr_sweep_free(&ref);
+  gr_model_free(&model);
+  gr_study_free(&study);
+}
+
 /* Chunks start from the static equilibrium, so running them on two threads gives the same numbers
  * bit for bit as running them one after the other. */
 static void test_threads_give_identical_results(void **state) {
@@ -692,6 +724,7 @@ int main(void) {
       cmocka_unit_test(test_orbit_path_agrees_with_simulation),
       cmocka_unit_test(test_unbalance_orbit_agrees_with_simulation),
       cmocka_unit_test(test_orbit_path_doubles_and_gives_way),
+      cmocka_unit_test(test_orbit_path_runs_in_where_newton_cannot_follow),
       cmocka_unit_test(test_param_sweep),
       cmocka_unit_test(test_journal_resume),
       cmocka_unit_test(test_failed_point_restarts_continuation),
