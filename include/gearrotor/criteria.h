@@ -72,6 +72,15 @@ typedef struct {
 gr_status gr_criterion_no_chaos(const gr_sweep_t *sweep, double from, double to, double step,
                                 gr_criterion_result_t *out, gr_error_t *err);
 
+/* The linear unbalance response stays <= limit (m, 0-peak) over [from, to] (clipped to the response's
+ * speeds) at probe `probe` of r (SIZE_MAX: at every probe; names[p] and units[p] name them). The value
+ * judged is the combined peak r->peak (the sum over the shafts' components of |amplitude|: what |x(t)|
+ * reaches, an upper bound when the components' frequencies are commensurate). The detail names the
+ * worst probe, speed and value and the speeds above the limit. */
+gr_status gr_criterion_max_unbalance_response(const gr_unbalance_response_t *r, const char *const *names,
+                                              const char *const *units, size_t probe, double from, double to,
+                                              double limit, gr_criterion_result_t *out, gr_error_t *err);
+
 /* The largest RMS (kind GR_CRITERION_MAX_RMS; about the mean, as gr_sweep_point_t.rms) or peak-to-peak
  * (GR_CRITERION_MAX_PEAK_TO_PEAK) of the sweep's probe over [from, to] stays <= limit (the probe's SI
  * unit). The detail names where the largest value is and every point above the limit. */

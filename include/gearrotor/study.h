@@ -71,6 +71,25 @@ typedef struct {
   size_t top_excitation;               /* the line whose reach set f_need (index into the diagram's) */
 } gr_study_modal_t;
 
+/* Peaks listed per (probe, component) of an unbalance response, at most. */
+#define GR_STUDY_RESPONSE_PEAKS 16
+
+/* The linear unbalance response of one case (analyses.response; modal.h, docs/forced-response.md): the
+ * response itself and, per probe and component, the peaks of |amplitude| with their API 684 half-power
+ * amplification factors. */
+typedef struct {
+  bool have;
+  double from, to, step;       /* the speeds asked for, rad/s (the last speed is at or below to) */
+  double range_from, range_to; /* the operating range, rad/s */
+  gr_probe_t probes[GR_MAX_RESPONSE_PROBES];
+  gr_unbalance_response_t r; /* r.n_probes probes, as probes[] */
+  /* peaks of probe p, component c: peaks[(p * n_components + c) * GR_STUDY_RESPONSE_PEAKS + k] for
+   * k < n_peaks[p * n_components + c] */
+  gr_af_peak_t *peaks;
+  size_t *n_peaks;
+  size_t *max_index; /* per probe: the speed index of the largest combined peak r.peak */
+} gr_study_response_t;
+
 /* One sweep of one case. */
 typedef struct {
   const gr_sweep_spec_t *spec; /* the study's (owned by the case's study) */
@@ -101,6 +120,7 @@ typedef struct {
   gr_study_t study;
   gr_model_t model;
   gr_study_modal_t modal;
+  gr_study_response_t response;
   size_t n_sweeps;
   gr_study_sweep_t sweeps[GR_MAX_SWEEPS];
   /* Variants only: each sweep's bands against the base's sweep of the same name, and the critical

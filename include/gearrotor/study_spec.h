@@ -32,6 +32,10 @@ extern "C" {
  * response, so more than this is a step written in the wrong unit, not a study. */
 #define GR_MAX_CAMPBELL_SPEEDS 100000
 #define GR_MAX_SWEEP_POINTS    100000
+/* Speeds of an unbalance response: each is one complex LU of the model per shaft with unbalance. */
+#define GR_MAX_RESPONSE_SPEEDS 100000
+/* Probes of an unbalance response (GEAR.x ...). */
+#define GR_MAX_RESPONSE_PROBES 16
 
 typedef struct {
   double speed;     /* driver shaft speed, rad/s */
@@ -89,6 +93,15 @@ typedef struct {
   bool campbell;
   double campbell_from, campbell_to, campbell_step; /* rad/s; default 0 .. 1.2 x the range top */
   int campbell_count;
+  /* The linear unbalance response (`analyses.response`, docs/forced-response.md): driver speeds
+   * from..to by step (rad/s; default 0 .. 1.2 x the range top, as Campbell's, in 400 speeds) at the
+   * probes (DOF names GEAR.x ...; none given: every gear's x and y). */
+  bool response;
+  double response_from, response_to, response_step; /* rad/s; 0: the default */
+  size_t n_response_probes;
+  char response_probes[GR_MAX_RESPONSE_PROBES][96];
+  gr_source_t response_probe_src[GR_MAX_RESPONSE_PROBES];
+  gr_source_t response_src;
   size_t n_sweeps;
   gr_sweep_spec_t sweeps[GR_MAX_SWEEPS];
   size_t n_snapshots; /* time response, spectrum, phase portrait, Poincare map, orbit at these speeds */
@@ -108,15 +121,17 @@ typedef struct {
 } gr_variant_t;
 
 /* The study file's names, in this order: no_chaos, max_rms, max_peak_to_peak, separation_margin,
- * no_contact_loss, bearing_clearance_not_exceeded (criteria.h evaluates them). */
+ * no_contact_loss, bearing_clearance_not_exceeded, no_period_doubling, max_unbalance_response
+ * (criteria.h evaluates them). */
 typedef enum {
-  GR_CRITERION_NO_CHAOS = 0,      /* no chaotic point of a sweep inside [from, to] */
-  GR_CRITERION_MAX_RMS,           /* the sweep probe's RMS stays below limit */
-  GR_CRITERION_MAX_PEAK_TO_PEAK,  /* the sweep probe's peak-to-peak stays below limit */
-  GR_CRITERION_SEPARATION_MARGIN, /* critical speeds keep the API 684 margin from the operating range */
-  GR_CRITERION_NO_CONTACT_LOSS,   /* the mesh never opens on its drive flank in a sweep */
-  GR_CRITERION_BEARING_CLEARANCE, /* bearings stay within their clearance */
-  GR_CRITERION_NO_PERIOD_DOUBLING /* no period doubling of the continued orbit inside [from, to] */
+  GR_CRITERION_NO_CHAOS = 0,          /* no chaotic point of a sweep inside [from, to] */
+  GR_CRITERION_MAX_RMS,               /* the sweep probe's RMS stays below limit */
+  GR_CRITERION_MAX_PEAK_TO_PEAK,      /* the sweep probe's peak-to-peak stays below limit */
+  GR_CRITERION_SEPARATION_MARGIN,     /* critical speeds keep the API 684 margin from the operating range */
+  GR_CRITERION_NO_CONTACT_LOSS,       /* the mesh never opens on its drive flank in a sweep */
+  GR_CRITERION_BEARING_CLEARANCE,     /* bearings stay within their clearance */
+  GR_CRITERION_NO_PERIOD_DOUBLING,    /* no period doubling of the continued orbit inside [from, to] */
+  GR_CRITERION_MAX_UNBALANCE_RESPONSE /* the linear unbalance response at a probe stays below limit */
 } gr_criterion_kind;
 
 typedef struct {
@@ -127,6 +142,10 @@ typedef struct {
   /* separation_margin: the separation every excitation order but 1X (2X, mesh harmonics, ball pass)
    * must keep from the operating range, as a fraction (GR_ORDER_MARGIN_DEFAULT; criteria.h says why) */
   double order_margin;
+  /* max_unbalance_response: the response probe judged ("" = every probe of analyses.response); from
+   * and to default to the response's range (0 and INFINITY here: clipped to it by the runner) */
+  char probe[96];
+  gr_source_t probe_src;
   gr_source_t src;
 } gr_criterion_t;
 

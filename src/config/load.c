@@ -301,10 +301,8 @@ static const gr__keydef range_item = POSITIVE("range", GR_Q_ANGULAR_SPEED, 0, BY
 
 /* What a study runs, its variants and its criteria. */
 static const gr__keydef analyses_keys[] = {
-    KIND("modes", GR__K_MAP, 0),
-    KIND("campbell", GR__K_MAP, 0),
-    KIND("sweeps", GR__K_LIST, 0),
-    KIND("snapshots", GR__K_LIST, 0),
+    KIND("modes", GR__K_MAP, 0),   KIND("campbell", GR__K_MAP, 0),   KIND("response", GR__K_MAP, 0),
+    KIND("sweeps", GR__K_LIST, 0), KIND("snapshots", GR__K_LIST, 0),
 };
 static const gr__keydef modes_keys[] = {
     POSITIVE("speed", GR_Q_ANGULAR_SPEED, 0, AT(gr_analyses_t, modes_speed)),
@@ -317,6 +315,14 @@ static const gr__keydef campbell_keys[] = {
     POSITIVE("to", GR_Q_ANGULAR_SPEED, 0, AT(gr_analyses_t, campbell_to)),
     POSITIVE("step", GR_Q_ANGULAR_SPEED, 0, AT(gr_analyses_t, campbell_step)),
     INT("count", 0, 1, 200, "must be >= 1 and <= 200", AT(gr_analyses_t, campbell_count), DEFAULT(10)),
+};
+/* The linear unbalance response (docs/forced-response.md); probes are checked against the gears
+ * (parse_response_section). */
+static const gr__keydef response_keys[] = {
+    NONNEG("from", GR_Q_ANGULAR_SPEED, 0, AT(gr_analyses_t, response_from)),
+    POSITIVE("to", GR_Q_ANGULAR_SPEED, 0, AT(gr_analyses_t, response_to)),
+    POSITIVE("step", GR_Q_ANGULAR_SPEED, 0, AT(gr_analyses_t, response_step)),
+    KIND("probes", GR__K_LIST, 0),
 };
 /* from, to and step are kept as written: a speed sweep converts them, another key's schema does at
  * each point (parse_sweep_spec). */
@@ -342,10 +348,15 @@ static const gr__keydef variant_keys[] = {
     NAME("name", GR__REQ, AT(gr_variant_t, name)),
     KIND("set", GR__K_MAP, GR__REQ),
 };
-static const char *const criterion_names[] = {"no_chaos",           "max_rms",
-                                              "max_peak_to_peak",   "separation_margin",
-                                              "no_contact_loss",    "bearing_clearance_not_exceeded",
-                                              "no_period_doubling", NULL}; /* = gr_criterion_kind order */
+static const char *const criterion_names[] = {"no_chaos",
+                                              "max_rms",
+                                              "max_peak_to_peak",
+                                              "separation_margin",
+                                              "no_contact_loss",
+                                              "bearing_clearance_not_exceeded",
+                                              "no_period_doubling",
+                                              "max_unbalance_response",
+                                              NULL}; /* = gr_criterion_kind order */
 /* (from and to default to the operating range: parse_criteria) */
 static const gr__keydef criterion_keys[] = {
     ENUM("kind", GR__REQ, criterion_names, AT(gr_criterion_t, kind)),
@@ -353,6 +364,7 @@ static const gr__keydef criterion_keys[] = {
     NONNEG("from", GR_Q_ANGULAR_SPEED, 0, AT(gr_criterion_t, from)),
     POSITIVE("to", GR_Q_ANGULAR_SPEED, 0, AT(gr_criterion_t, to)),
     POSITIVE("limit", GR_Q_LENGTH, 0, AT(gr_criterion_t, limit)),
+    TEXT("probe", 0, AT(gr_criterion_t, probe), SRC_AT(gr_criterion_t, probe_src)),
     NUM("order_margin", GR_Q_FRACTION, GR__LO_GE | GR__HI_LT, 0.0, 1.0, "must be >= 0 % and < 100 %",
         AT(gr_criterion_t, order_margin), DEFAULT(GR_ORDER_MARGIN_DEFAULT)),
 };
@@ -1505,6 +1517,86 @@ static void parse_campbell_section(loader_t *L, const gr__ynode *node, const cha
   }
 }
 
+/* The DOF suffixes a response probe may name (GEAR.x ...), as gr_probe_lookup reads them. */
+static const char *const response_dofs[] = {"x", "y", "z", "rx", "ry", "rz"};
+
+/* Whether `name` is GEAR.DOF with GEAR a gear of the study. */
+static bool response_probe_ok(const gr_system_t *sys, const char *name) {
+  const char *dot = strrchr(name, '.');
+  if (!dot)
+    return false;
+  bool dof = false;
+  for (size_t k = 0; k < N_OF(response_dofs); ++k)
+    dof = dof || strcmp(dot + 1, response_dofs[k]) == 0;
+  for (size_t g = 0; dof && g < sys->n_gears; ++g)
+    if (strlen(sys->gears[g].name) == (size_t)(dot - name) && !strncmp(sys->gears[g].name, name, dot - name))
+      return true;
+  return false;
+}
+
+static void parse_response_section(loader_t *L, const gr__ynode *node, const char *path, gr_analyses_t *a) {
+  gr__map m;
+  set_src(L, &a->response_src, node);
+  if (!node || !gr__map_read(&m, &L->c, node, path, response_keys, N_OF(response_keys), a))
+    return;
+  a->response = true;
+  char kpath[GR__PATH_LEN], ipath[GR__PATH_LEN], buf[256];
+  const gr_operating_t *op = &L->study->operating;
+  const double to = a->response_to > 0 ? a->response_to : 1.2 * op->speed_max;
+  if (!(to > a->response_from)) {
+    if (a->response_to > 0) {
+      gr__path_key(kpath, path, "to");
+      gr__report(&L->c, gr__map_value(&m, "to"), kpath, gr__map_text(&m, "to"), "must be above 'from' (%s)",
+                 gr__map_text(&m, "from"));
+    } else {
+      gr__path_key(kpath, path, "from");
+      gr__report(&L->c, gr__map_value(&m, "from"), kpath, gr__map_text(&m, "from"),
+                 "must be below 'to' (not given: 1.2 x the operating range's top, %.0f rpm)",
+                 to * 60 / (2 * PI));
+    }
+    return;
+  }
+  if (a->response_step > 0 && (to - a->response_from) / a->response_step + 1 > GR_MAX_RESPONSE_SPEEDS) {
+    gr__path_key(kpath, path, "step");
+    gr__report(&L->c, gr__map_value(&m, "step"), kpath, gr__map_text(&m, "step"),
+               "gives %.3g speeds; at most %d speeds, so a step of at least %.3g rpm",
+               floor((to - a->response_from) / a->response_step) + 1, GR_MAX_RESPONSE_SPEEDS,
+               (to - a->response_from) / (GR_MAX_RESPONSE_SPEEDS - 1) * 60 / (2 * PI));
+  }
+  const gr_system_t *sys = L->sys;
+  const gr__ynode *probes = gr__map_value(&m, "probes");
+  gr__path_key(kpath, path, "probes");
+  size_t n = gr__list_open(&L->c, probes, kpath, false);
+  if (n > GR_MAX_RESPONSE_PROBES) {
+    gr__report(&L->c, probes, kpath, gr__show(probes, buf, sizeof buf), "%zu probes; at most %d", n,
+               GR_MAX_RESPONSE_PROBES);
+    n = 0;
+  }
+  for (size_t i = 0; i < n; ++i) {
+    const gr__ynode *p = probes->kids[i];
+    gr__path_index(ipath, kpath, i);
+    if (p->kind != GR__Y_SCALAR || gr__ynode_is_null(p) || strlen(p->text) >= sizeof a->response_probes[0] ||
+        !response_probe_ok(sys, p->text)) {
+      gr__report(&L->c, p, ipath, gr__show(p, buf, sizeof buf),
+                 "not a DOF of a gear: allowed GEAR.x, GEAR.y, GEAR.z, GEAR.rx, GEAR.ry or GEAR.rz with GEAR "
+                 "a gear of the study (e.g. %s.x)",
+                 sys->n_gears ? sys->gears[0].name : "pinion");
+      continue;
+    }
+    snprintf(a->response_probes[a->n_response_probes], sizeof a->response_probes[0], "%s", p->text);
+    set_src(L, &a->response_probe_src[a->n_response_probes++], p);
+  }
+  /* Without an unbalance the response is zero everywhere: a study asking for it has forgotten one. */
+  bool unbalanced = false;
+  for (size_t g = 0; g < sys->n_gears; ++g)
+    unbalanced = unbalanced || sys->gears[g].eccentricity > 0;
+  if (!unbalanced && sys->n_gears)
+    gr__report(&L->c, node, path, NULL,
+               "the unbalance response needs an unbalance, and no gear has one: set gears.%s.eccentricity "
+               "(e.g. 20 um; ISO 21940-11 grade G 2.5 gives e = 2.5 mm/s / omega at the top speed)",
+               sys->gears[0].name);
+}
+
 /* ---- study key paths (swept parameters) ------------------------------------------------------- */
 
 static const gr__ynode *tree_get(const gr__ynode *map, const char *key, size_t len) {
@@ -1866,6 +1958,8 @@ static void parse_analyses(loader_t *L, const gr__ynode *node, const char *path)
   parse_modes_section(L, gr__map_value(&m, "modes"), kpath, a);
   gr__path_key(kpath, path, "campbell");
   parse_campbell_section(L, gr__map_value(&m, "campbell"), kpath, a);
+  gr__path_key(kpath, path, "response");
+  parse_response_section(L, gr__map_value(&m, "response"), kpath, a);
 
   const gr__ynode *sweeps = gr__map_value(&m, "sweeps");
   gr__path_key(kpath, path, "sweeps");
@@ -1982,7 +2076,54 @@ static void parse_criteria(loader_t *L, const gr__ynode *node, const char *path)
       gr__path_key(kpath, m.path, "limit");
       gr__report(&L->c, m.node, kpath, NULL, "%s needs a limit (a length, e.g. 20 um)", kind);
     }
-    if (c->sweep[0]) {
+    if (c->kind == GR_CRITERION_MAX_UNBALANCE_RESPONSE) {
+      const gr_analyses_t *an = &study->analyses;
+      /* Over the response's range unless narrowed (the runner clips to it). */
+      if (gr__map_got(&m, "from") == GR__GOT_NONE)
+        c->from = 0;
+      if (gr__map_got(&m, "to") == GR__GOT_NONE)
+        c->to = INFINITY;
+      if (gr__map_got(&m, "limit") == GR__GOT_NONE) {
+        gr__path_key(kpath, m.path, "limit");
+        gr__report(&L->c, m.node, kpath, NULL, "%s needs a limit (a length, e.g. 50 um, 0-peak)", kind);
+      }
+      if (!an->response) {
+        gr__path_key(kpath, m.path, "kind");
+        gr__report(&L->c, gr__map_value(&m, "kind"), kpath, kind,
+                   "needs analyses.response (the linear unbalance response it reads)");
+      } else if (c->probe[0]) {
+        bool found = false;
+        for (size_t p = 0; p < an->n_response_probes; ++p)
+          found = found || !strcmp(an->response_probes[p], c->probe);
+        if (!an->n_response_probes) {
+          const char *dot = strrchr(c->probe, '.');
+          found = response_probe_ok(L->sys, c->probe) && dot && (!strcmp(dot, ".x") || !strcmp(dot, ".y"));
+        }
+        if (!found) {
+          char allowed[512] = "";
+          if (an->n_response_probes)
+            for (size_t p = 0; p < an->n_response_probes; ++p)
+              snprintf(allowed + strlen(allowed), sizeof allowed - strlen(allowed), "%s%s", p ? ", " : "",
+                       an->response_probes[p]);
+          else
+            for (size_t g = 0; g < L->sys->n_gears; ++g)
+              snprintf(allowed + strlen(allowed), sizeof allowed - strlen(allowed), "%s%s.x, %s.y",
+                       g ? ", " : "", L->sys->gears[g].name, L->sys->gears[g].name);
+          gr__path_key(kpath, m.path, "probe");
+          gr__report(&L->c, gr__map_value(&m, "probe"), kpath, c->probe,
+                     "not a probe of analyses.response: allowed %s", allowed);
+        }
+      }
+    } else if (gr__map_got(&m, "probe") == GR__GOT_OK) {
+      gr__path_key(kpath, m.path, "probe");
+      gr__report(&L->c, gr__map_value(&m, "probe"), kpath, c->probe,
+                 "only max_unbalance_response takes a probe (%s reads its sweep's probe)", kind);
+    }
+    if (c->sweep[0] && c->kind == GR_CRITERION_MAX_UNBALANCE_RESPONSE) {
+      gr__path_key(kpath, m.path, "sweep");
+      gr__report(&L->c, gr__map_value(&m, "sweep"), kpath, c->sweep,
+                 "max_unbalance_response reads analyses.response, not a sweep");
+    } else if (c->sweep[0]) {
       bool found = false;
       for (size_t s = 0; s < study->analyses.n_sweeps; s++)
         found = found || strcmp(study->analyses.sweeps[s].name, c->sweep) == 0;

@@ -4,6 +4,7 @@
 
 #include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -18,7 +19,8 @@ const char *gr_criterion_kind_name(gr_criterion_kind kind) {
                                       [GR_CRITERION_SEPARATION_MARGIN] = "separation_margin",
                                       [GR_CRITERION_NO_CONTACT_LOSS] = "no_contact_loss",
                                       [GR_CRITERION_BEARING_CLEARANCE] = "bearing_clearance_not_exceeded",
-                                      [GR_CRITERION_NO_PERIOD_DOUBLING] = "no_period_doubling"};
+                                      [GR_CRITERION_NO_PERIOD_DOUBLING] = "no_period_doubling",
+                                      [GR_CRITERION_MAX_UNBALANCE_RESPONSE] = "max_unbalance_response"};
   return GR_ENUM_NAME(names, kind, "unknown");
 }
 
@@ -745,5 +747,75 @@ gr_status gr_criterion_no_period_doubling(const gr_orbit_diagram_t *d, bool spee
              range);
   else
     snprintf(out->detail, sizeof out->detail, "period doubling in %s at %s", range, list);
+  return GR_OK;
+}
+
+gr_status gr_criterion_max_unbalance_response(const gr_unbalance_response_t *r, const char *const *names,
+                                              const char *const *units, size_t probe, double from, double to,
+                                              double limit, gr_criterion_result_t *out, gr_error_t *err) {
+  memset(out, 0, sizeof *out);
+  out->kind = GR_CRITERION_MAX_UNBALANCE_RESPONSE;
+  const char *what = gr_criterion_kind_name(GR_CRITERION_MAX_UNBALANCE_RESPONSE);
+  if (!r || !r->n_speeds || !r->n_probes)
+    return gr_error_add(err, GR_E_INPUT, "%s: no unbalance response to judge", what);
+  if (!isfinite(limit) || limit < 0)
+    return gr_error_add(err, GR_E_INPUT, "%s: limit %g must be finite and >= 0", what, limit);
+  if (probe != SIZE_MAX && probe >= r->n_probes)
+    return gr_error_add(err, GR_E_INPUT, "%s: probe %zu of %zu", what, probe, r->n_probes);
+  from = fmax(from, r->speeds[0]);
+  to = fmin(to, r->speeds[r->n_speeds - 1]);
+  char range[64], lim[32], at[32];
+  /* whole rpm: the response starts at 0 rpm, which fmt_range would print with its big end in %g */
+  snprintf(range, sizeof range, "%.0f-%.0f rpm", from * GR_RPM_PER_RAD_S, to * GR_RPM_PER_RAD_S);
+  const size_t p0 = probe == SIZE_MAX ? 0 : probe, p1 = probe == SIZE_MAX ? r->n_probes : probe + 1;
+  const char *unit = units[p0];
+  snprintf(out->name, sizeof out->name, "%s %s %s", what, probe == SIZE_MAX ? "every probe" : names[probe],
+           range);
+  fmt_quantity(lim, sizeof lim, limit, unit);
+  out->limit_value = limit;
+  snprintf(out->limit, sizeof out->limit, "<= %s", lim);
+  size_t worst_s = SIZE_MAX, worst_p = 0, n_judged = 0, n_over = 0;
+  double first_over = NAN, last_over = NAN;
+  for (size_t s = 0; s < r->n_speeds; ++s) {
+    const double w = r->speeds[s];
+    if (w < from - 1e-9 * fmax(1.0, from) || w > to + 1e-9 * fmax(1.0, to))
+      continue;
+    ++n_judged;
+    bool over = false;
+    for (size_t p = p0; p < p1; ++p) {
+      const double v = r->peak[s * r->n_probes + p];
+      over = over || v > limit;
+      if (worst_s == SIZE_MAX || v > r->peak[worst_s * r->n_probes + worst_p]) {
+        worst_s = s;
+        worst_p = p;
+      }
+    }
+    if (over) {
+      if (!n_over)
+        first_over = w;
+      last_over = w;
+      ++n_over;
+    }
+  }
+  char *d = out->detail;
+  const size_t cap = sizeof out->detail;
+  if (worst_s == SIZE_MAX) {
+    snprintf(out->measured, sizeof out->measured, "no value");
+    append(d, cap, "no speed of the unbalance response lies in %s (limit %s)", range, lim);
+    return GR_OK;
+  }
+  out->value = r->peak[worst_s * r->n_probes + worst_p];
+  out->passed = n_over == 0;
+  fmt_quantity(out->measured, sizeof out->measured, out->value, units[worst_p]);
+  fmt_speed(at, sizeof at, r->speeds[worst_s]);
+  append(d, cap, "largest linear unbalance response (0-peak) %s at %s, %s (limit %s) over %zu speed%s in %s",
+         out->measured, names[worst_p], at, lim, n_judged, n_judged == 1 ? "" : "s", range);
+  if (n_over) {
+    char a[32], b[32];
+    fmt_speed(a, sizeof a, first_over);
+    fmt_speed(b, sizeof b, last_over);
+    append(d, cap, "; above the limit at %zu speed%s between %s and %s", n_over, n_over == 1 ? "" : "s", a,
+           b);
+  }
   return GR_OK;
 }

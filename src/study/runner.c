@@ -7,6 +7,7 @@
 #include "gearrotor/gear_orbit.h"
 #include "sweep_internal.h"
 
+#include <complex.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdint.h>
@@ -192,6 +193,90 @@ static gr_status case_modal(runner_t *r, gr_study_case_t *c, gr_error_t *err) {
     gr_separation_judge(&m->campbell, &m->campbell.critical[k], m->n_min, m->n_max, m->order_margin,
                         &m->separation[k]);
   timing(r, t1, "Campbell diagram (%s)", c->name);
+  return GR_OK;
+}
+
+/* ---- the unbalance response ---- */
+
+/* Speeds of the response when the study gives no step. */
+#define RESPONSE_DEFAULT_SPEEDS 400
+
+static gr_status case_response(runner_t *r, gr_study_case_t *c, gr_error_t *err) {
+  const gr_analyses_t *a = &c->study.analyses;
+  gr_study_response_t *u = &c->response;
+  if (!a->response)
+    return GR_OK;
+  const double t0 = gr_monotonic_seconds();
+  const gr_operating_t *op = &c->study.operating;
+  u->range_from = op->speed_min > 0 ? op->speed_min : op->speed;
+  u->range_to = op->speed_max > 0 ? op->speed_max : op->speed;
+  u->from = a->response_from;
+  u->to = a->response_to > 0 ? a->response_to : 1.2 * u->range_to;
+  u->step = a->response_step > 0 ? a->response_step : (u->to - u->from) / (RESPONSE_DEFAULT_SPEEDS - 1);
+  /* The grid of `gearrotor response --from --to --step`: from + k step up to to. */
+  const size_t n = (size_t)floor((u->to - u->from) / u->step + 1e-9) + 1;
+  const gr_system_t *sys = &c->study.system;
+  size_t np = 0;
+  size_t dofs[GR_MAX_RESPONSE_PROBES];
+  gr_status st = GR_OK;
+  for (size_t g = 0; a->n_response_probes == 0 && g < sys->n_gears && np + 2 <= GR_MAX_RESPONSE_PROBES; ++g)
+    for (int k = 0; k < 2 && st == GR_OK; ++k) {
+      char name[GR_NAME_MAX + 8];
+      snprintf(name, sizeof name, "%s.%s", sys->gears[g].name, k ? "y" : "x");
+      st = gr_probe_lookup(sys, &c->model, name, &u->probes[np], err);
+      dofs[np] = u->probes[np].index;
+      ++np;
+    }
+  for (size_t p = 0; st == GR_OK && p < a->n_response_probes; ++p) {
+    st = gr_probe_lookup(sys, &c->model, a->response_probes[p], &u->probes[np], err);
+    dofs[np] = u->probes[np].index;
+    ++np;
+  }
+  if (st != GR_OK)
+    return st;
+  if (c->model.n_unbalance == 0)
+    return gr_error_add(
+        err, GR_E_INPUT,
+        "%s:%d:%d: error: analyses.response: %s has no unbalance (no gear with an eccentricity): "
+        "set gears.%s.eccentricity",
+        a->response_src.file, a->response_src.line, a->response_src.column, c->name,
+        sys->n_gears ? sys->gears[0].name : "GEAR");
+  double *speeds = gr_calloc(n, sizeof *speeds, err);
+  if (!speeds)
+    return GR_E_NOMEM;
+  for (size_t s = 0; s < n; ++s)
+    speeds[s] = u->from + u->step * (double)s;
+  say(r, "unbalance response of %s: %zu speeds, %zu probes", c->name, n, np);
+  st = gr_unbalance_response(&c->model, speeds, n, dofs, np, &u->r, err);
+  free(speeds);
+  if (st != GR_OK)
+    return st;
+  u->have = true;
+  const size_t nc = u->r.n_components, npc = np * nc;
+  u->peaks = gr_calloc(npc ? npc * GR_STUDY_RESPONSE_PEAKS : 1, sizeof *u->peaks, err);
+  u->n_peaks = gr_calloc(npc ? npc : 1, sizeof *u->n_peaks, err);
+  u->max_index = gr_calloc(np ? np : 1, sizeof *u->max_index, err);
+  double *curve = gr_calloc(n, sizeof *curve, err);
+  if (!u->peaks || !u->n_peaks || !u->max_index || !curve) {
+    free(curve);
+    return GR_E_NOMEM;
+  }
+  for (size_t p = 0; p < np; ++p) {
+    for (size_t s = 1; s < n; ++s)
+      if (u->r.peak[s * np + p] > u->r.peak[u->max_index[p] * np + p])
+        u->max_index[p] = s;
+    for (size_t k = 0; k < nc; ++k) {
+      for (size_t s = 0; s < n; ++s)
+        curve[s] = cabs(u->r.amplitude[(s * nc + k) * np + p]);
+      const size_t pc = p * nc + k;
+      u->n_peaks[pc] =
+          n >= 3 ? gr_amplification_factors(u->r.speeds, curve, n, &u->peaks[pc * GR_STUDY_RESPONSE_PEAKS],
+                                            GR_STUDY_RESPONSE_PEAKS)
+                 : 0;
+    }
+  }
+  free(curve);
+  timing(r, t0, "unbalance response (%s)", c->name);
   return GR_OK;
 }
 
@@ -418,6 +503,32 @@ static gr_status case_criteria(gr_study_case_t *c, gr_error_t *err) {
     gr_status st = GR_OK;
     gr_criterion_result_t out;
     memset(&out, 0, sizeof out);
+    if (cr->kind == GR_CRITERION_MAX_UNBALANCE_RESPONSE) {
+      const gr_study_response_t *u = &c->response;
+      if (!u->have)
+        return gr_error_add(err, GR_E_INPUT,
+                            "%s:%d:%d: error: criteria[%zu]: max_unbalance_response needs analyses.response",
+                            cr->src.file, cr->src.line, cr->src.column, i);
+      const char *names[GR_MAX_RESPONSE_PROBES], *units[GR_MAX_RESPONSE_PROBES];
+      size_t probe = SIZE_MAX;
+      for (size_t p = 0; p < u->r.n_probes; ++p) {
+        names[p] = u->probes[p].name;
+        units[p] = u->probes[p].unit;
+        if (cr->probe[0] && !strcmp(cr->probe, u->probes[p].name))
+          probe = p;
+      }
+      if (cr->probe[0] && probe == SIZE_MAX)
+        return gr_error_add(err, GR_E_INPUT,
+                            "%s:%d:%d: error: criteria[%zu].probe: '%s' is not a probe of analyses.response",
+                            cr->probe_src.file, cr->probe_src.line, cr->probe_src.column, i, cr->probe);
+      st = gr_criterion_max_unbalance_response(&u->r, names, units, probe, cr->from, cr->to, cr->limit, &out,
+                                               err);
+      if (st == GR_OK)
+        st = push_result(c, &out, err);
+      if (st != GR_OK)
+        return st;
+      continue;
+    }
     if (cr->kind == GR_CRITERION_SEPARATION_MARGIN) {
       if (!c->modal.have_campbell)
         return gr_error_add(err, GR_E_INPUT,
@@ -612,6 +723,8 @@ static gr_status snapshots(runner_t *r, gr_error_t *err) {
 
 static gr_status case_compute(runner_t *r, gr_study_case_t *c, gr_error_t *err) {
   gr_status st = case_modal(r, c, err);
+  if (st == GR_OK)
+    st = case_response(r, c, err);
   c->n_sweeps = c->study.analyses.n_sweeps;
   for (size_t i = 0; st == GR_OK && i < c->n_sweeps; ++i)
     st = case_sweep(r, c, i, err);
@@ -748,6 +861,10 @@ static void case_free(gr_study_case_t *c) {
   if (c->modal.have_campbell)
     gr_campbell_free(&c->modal.campbell);
   free(c->modal.separation);
+  gr_unbalance_response_free(&c->response.r);
+  free(c->response.peaks);
+  free(c->response.n_peaks);
+  free(c->response.max_index);
   for (size_t i = 0; i < GR_MAX_SWEEPS; ++i) {
     gr_sweep_free(&c->sweeps[i].sweep);
     free(c->sweeps[i].bands);

@@ -85,6 +85,83 @@ static void analyses_variants_and_criteria_load(void **state) {
   gr_study_free(&study);
 }
 
+/* The seed study with an unbalance on the pinion (eccentricity) and extra sections appended. */
+static gr_status load_unbalanced(const char *extra, gr_study_t *study, gr_error_t *err) {
+  FILE *f = fopen(GR_SOURCE_DIR "/examples/seed-baseline.yaml", "rb");
+  assert_non_null(f);
+  static char raw[1 << 16], text[1 << 16];
+  const size_t n = fread(raw, 1, sizeof raw - 1, f);
+  fclose(f);
+  raw[n] = '\0';
+  const char *at = strstr(raw, "    mass: 1.82 kg");
+  assert_non_null(at);
+  const int len =
+      snprintf(text, sizeof text, "%.*s    eccentricity: 20 um\n%s\n%s", (int)(at - raw), raw, at, extra);
+  gr_error_init(err);
+  return gr_config_load_string(text, (size_t)len, "study.yaml", study, err);
+}
+
+static void response_section_and_criterion_load(void **state) {
+  (void)state;
+  gr_study_t study;
+  gr_error_t err;
+  /* Defaults: 0 .. 1.2 x the range top (left to the runner: 0 here), every gear's x and y. */
+  gr_status st = load_unbalanced("analyses:\n  response: {}\n"
+                                 "criteria:\n  - {kind: max_unbalance_response, limit: 50 um}\n",
+                                 &study, &err);
+  if (st != GR_OK)
+    fail_msg("%s", err.text);
+  assert_true(study.analyses.response);
+  assert_true(study.analyses.response_from == 0 && study.analyses.response_to == 0 &&
+              study.analyses.response_step == 0);
+  assert_int_equal(study.analyses.n_response_probes, 0);
+  assert_int_equal(study.criteria[0].kind, GR_CRITERION_MAX_UNBALANCE_RESPONSE);
+  assert_true(fabs(study.criteria[0].limit - 50e-6) < 1e-15);
+  assert_string_equal(study.criteria[0].probe, "");
+  /* the response's whole range unless narrowed */
+  assert_true(study.criteria[0].from == 0 && isinf(study.criteria[0].to));
+  gr_study_free(&study);
+  st = load_unbalanced(
+      "analyses:\n  response: {from: 1000 rpm, to: 9000 rpm, step: 25 rpm, probes: [wheel.y, "
+      "pinion.rx]}\n"
+      "criteria:\n  - {kind: max_unbalance_response, probe: pinion.rx, limit: 0.5 mm, to: 8000 rpm}\n",
+      &study, &err);
+  if (st != GR_OK)
+    fail_msg("%s", err.text);
+  const gr_analyses_t *a = &study.analyses;
+  assert_true(fabs(a->response_from - 1000 * RPM) < 1e-9 && fabs(a->response_to - 9000 * RPM) < 1e-9 &&
+              fabs(a->response_step - 25 * RPM) < 1e-9);
+  assert_int_equal(a->n_response_probes, 2);
+  assert_string_equal(a->response_probes[1], "pinion.rx");
+  assert_int_equal(a->response_probe_src[0].line > 0, 1);
+  assert_string_equal(study.criteria[0].probe, "pinion.rx");
+  assert_true(study.criteria[0].from == 0 && fabs(study.criteria[0].to - 8000 * RPM) < 1e-9);
+  gr_study_free(&study);
+  /* Bad ones, each at its key. */
+  struct {
+    const char *extra, *expect;
+  } cases[] = {
+      {"analyses:\n  response: {to: 9000 rpm, probes: [pinion]}\n",
+       "analyses.response.probes[0]: pinion: not a DOF"},
+      {"analyses:\n  response: {from: 12000 rpm}\n", "analyses.response.from: 12000 rpm: must be below 'to'"},
+      {"analyses:\n  response: {step: 0.05 rpm}\n", "at most 100000 speeds"},
+      {"analyses:\n  response: {}\ncriteria:\n  - {kind: max_unbalance_response, limit: 1 um, sweep: s}\n",
+       "reads analyses.response, not a sweep"},
+      {"criteria:\n  - {kind: max_rms, limit: 1 um, probe: pinion.x}\n",
+       "only max_unbalance_response takes a probe"},
+  };
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+    st = load_unbalanced(cases[i].extra, &study, &err);
+    if (st != GR_E_INPUT || !strstr(err.text, cases[i].expect))
+      fail_msg("case %zu: status %d, wanted '%s' in:\n%s", i, st, cases[i].expect, err.text);
+    assert_non_null(strstr(err.text, "study.yaml:"));
+  }
+  /* Without any eccentricity: the error says which key to set. */
+  st = load_with("analyses:\n  response: {}\n", &study, &err);
+  assert_int_equal(st, GR_E_INPUT);
+  assert_non_null(strstr(err.text, "set gears.pinion.eccentricity"));
+}
+
 static void bad_sections_are_reported_with_their_key(void **state) {
   (void)state;
   struct {
@@ -153,6 +230,7 @@ static void variants_are_checked_with_their_changes(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(analyses_variants_and_criteria_load),
+      cmocka_unit_test(response_section_and_criterion_load),
       cmocka_unit_test(bad_sections_are_reported_with_their_key),
       cmocka_unit_test(variants_are_checked_with_their_changes),
   };
