@@ -74,6 +74,26 @@ gr_status gr_figures_campbell(const char *base, const gr_system_t *sys,
                               const gr_figure_campbell_case_t *cases, size_t n_cases,
                               const gr_figure_campbell_options_t *options, gr_error_t *err);
 
+/* The linear unbalance response of a study (modal.h): BASE.png|svg the combined amplitude (0-peak, um;
+ * mrad for a tilt probe) of every probe against the driver speed on a log axis, each determined peak of
+ * a shaft component labelled with its speed and AF; PHASE_BASE.png|svg the phase of every probe's
+ * components. probes[p].name and .unit name the probes of r; peaks and n_peaks as gr_study_response_t
+ * lays them out (peaks_cap per probe and component); the operating range [range_from, range_to] (rad/s)
+ * is shaded. shaft_names[c] names component c's shaft. */
+typedef struct {
+  const gr_unbalance_response_t *r;
+  const gr_probe_t *probes;
+  const gr_af_peak_t *peaks;
+  const size_t *n_peaks;
+  size_t peaks_cap;
+  const char *const *shaft_names;
+  double range_from, range_to;
+  const char *title; /* NULL: "Unbalance response of <study>" */
+} gr_figure_response_t;
+
+gr_status gr_figures_response(const char *base, const char *phase_base, const gr_system_t *sys,
+                              const gr_figure_response_t *fig, gr_error_t *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -6,6 +6,7 @@
 
 #include "gearrotor/report.h"
 
+#include <complex.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -227,6 +228,53 @@ gr_status gr__report_csv_sweep_waterfall(const char *path, const gr_study_sweep_
   if (st != GR_OK) {
     fclose(f);
     return st;
+  }
+  return gr__csv_close(f, path, err);
+}
+
+double gr__report_response_scale(const gr_probe_t *p, const char **unit) {
+  const bool tilt = p->unit[0] == 'r';
+  if (unit)
+    *unit = tilt ? "mrad" : "um";
+  return tilt ? 1e3 : 1e6;
+}
+
+gr_status gr__report_csv_response(const char *path, const gr_study_response_t *u, const gr_system_t *sys,
+                                  gr_error_t *err) {
+  FILE *f = gr__csv_open(path, err);
+  if (!f)
+    return GR_E_IO;
+  const gr_unbalance_response_t *r = &u->r;
+  const size_t np = r->n_probes, nc = r->n_components;
+  fprintf(f, "speed_rpm");
+  for (size_t p = 0; p < np; ++p) {
+    const char *un;
+    gr__report_response_scale(&u->probes[p], &un);
+    const char *name = u->probes[p].name;
+    fprintf(f, ",%s_peak_%s,%s_orbit_peak_%s", name, un, name, un);
+    for (size_t c = 0; c < nc; ++c) {
+      const char *s = r->component_shaft[c] < sys->n_shafts ? sys->shafts[r->component_shaft[c]].name : "?";
+      fprintf(f, ",%s_%s_amplitude_%s,%s_%s_phase_deg", name, s, un, name, s);
+    }
+  }
+  fputc('\n', f);
+  for (size_t s = 0; s < r->n_speeds; ++s) {
+    fprintf(f, "%.6f", r->speeds[s] * GR_RPM_PER_RAD_S);
+    for (size_t p = 0; p < np; ++p) {
+      const double k = gr__report_response_scale(&u->probes[p], NULL);
+      fputc(',', f);
+      gr__csv_number(f, k * r->peak[s * np + p]);
+      fputc(',', f);
+      gr__csv_number(f, k * r->orbit_peak[s * np + p]);
+      for (size_t c = 0; c < nc; ++c) {
+        const double complex a = r->amplitude[(s * nc + c) * np + p];
+        fputc(',', f);
+        gr__csv_number(f, k * cabs(a));
+        fputc(',', f);
+        gr__csv_number(f, carg(a) * 180 / GR_PI);
+      }
+    }
+    fputc('\n', f);
   }
   return gr__csv_close(f, path, err);
 }

@@ -356,6 +356,11 @@ static gr_status convert_figures(const prep_t *p, json_t *root) {
   if (st == GR_OK && json_is_object(campbell))
     st = convert_figure(p, campbell, "figure_shaft_orders", 1,
                         json_string_value(json_object_get(campbell, "data")));
+  json_t *response = json_object_get(root, "response");
+  if (st == GR_OK && json_is_object(response))
+    st = convert_figure(p, response, "figure", 1, json_string_value(json_object_get(response, "data")));
+  if (st == GR_OK && json_is_object(response))
+    st = convert_figure(p, response, "figure_phase", 1, json_string_value(json_object_get(response, "data")));
   size_t i;
   json_t *item;
   json_array_foreach(json_object_get(root, "sweeps"), i, item) {
@@ -375,7 +380,8 @@ static int has_content(const json_t *v) {
 }
 
 static gr_status add_view(json_t *root, gr_error_t *err) {
-  static const char *const SECTIONS[] = {"model", "modal", "sweeps", "snapshots", "variants", "provenance"};
+  static const char *const SECTIONS[] = {"model",     "modal",    "response",  "sweeps",
+                                         "snapshots", "variants", "provenance"};
   json_t *view = json_object();
   if (!view)
     return nomem(err);

@@ -43,6 +43,12 @@ void gr__csv_text(FILE *f, const char *s);
 const char *gr__report_status_name(gr_critical_status s); /* "inside", "within margin", "clear" */
 gr_status gr__report_csv_modes(const char *path, const gr_study_modal_t *m, gr_error_t *err);
 gr_status gr__report_csv_campbell(const char *path, const gr_campbell_t *c, gr_error_t *err);
+/* The unbalance response: one row per speed; per probe its combined peak and orbit peak, per shaft
+ * component its amplitude and phase (um, or mrad for a tilt; deg). */
+gr_status gr__report_csv_response(const char *path, const gr_study_response_t *u, const gr_system_t *sys,
+                                  gr_error_t *err);
+/* The display scale and unit of a response probe: 1e6 "um" for a displacement, 1e3 "mrad" for a tilt. */
+double gr__report_response_scale(const gr_probe_t *p, const char **unit);
 gr_status gr__report_csv_critical(const char *path, const gr_study_modal_t *m, const gr_system_t *sys,
                                   gr_error_t *err);
 gr_status gr__report_csv_sweep_points(const char *path, const gr_study_sweep_t *s, gr_error_t *err);

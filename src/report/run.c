@@ -104,6 +104,13 @@ static gr_status write_case_data(const run_t *r, const gr_study_case_t *c, gr_er
                : GR_E_NOMEM;
     free(p);
   }
+  if (st == GR_OK && c->response.have) {
+    st = (p = in_dir(r, err, "data/%sresponse.csv", prefix))
+             ? gr__report_csv_response(p, &c->response, &c->study.system, err)
+             : GR_E_NOMEM;
+    free(p);
+    p = NULL;
+  }
   static const struct {
     const char *suffix;
     sweep_writer_t write;
@@ -310,6 +317,35 @@ static gr_status campbell_figures(run_t *r, gr_error_t *err) {
   return st;
 }
 
+/* The base's unbalance response: the amplitude and phase against speed (the variants' numbers are in
+ * their tables and data files). */
+static gr_status response_figures(run_t *r, gr_error_t *err) {
+  const gr_study_case_t *base = &r->res.base;
+  const gr_study_response_t *u = &base->response;
+  if (!u->have || u->r.n_speeds < 2)
+    return GR_OK;
+  const double t0 = gr_monotonic_seconds();
+  const gr_system_t *sys = &base->study.system;
+  const char **shafts = gr_calloc(u->r.n_components + 1, sizeof *shafts, err);
+  if (!shafts)
+    return GR_E_NOMEM;
+  for (size_t c = 0; c < u->r.n_components; ++c)
+    shafts[c] = u->r.component_shaft[c] < sys->n_shafts ? sys->shafts[u->r.component_shaft[c]].name : "?";
+  const gr_figure_response_t fig = {.r = &u->r,
+                                    .probes = u->probes,
+                                    .peaks = u->peaks,
+                                    .n_peaks = u->n_peaks,
+                                    .peaks_cap = GR_STUDY_RESPONSE_PEAKS,
+                                    .shaft_names = shafts,
+                                    .range_from = u->range_from,
+                                    .range_to = u->range_to};
+  char *a = in_dir(r, err, "fig/response"), *b = in_dir(r, err, "fig/response-phase");
+  gr_status st = a && b ? gr_figures_response(a, b, sys, &fig, err) : GR_E_NOMEM;
+  GR_FREE_ALL(a, b, shafts);
+  timing(r, "unbalance response figures", t0);
+  return st;
+}
+
 static double display_value(const gr_sweep_figure_axis_t *axis, double value) {
   return value * *(const double *)axis->user;
 }
@@ -434,6 +470,8 @@ static gr_status write_all(run_t *r, gr_run_result_t *out, gr_error_t *err) {
     st = mode_videos(r, err);
   if (st == GR_OK)
     st = campbell_figures(r, err);
+  if (st == GR_OK)
+    st = response_figures(r, err);
   if (st == GR_OK)
     st = sweep_figures(r, err);
   if (st == GR_OK)

@@ -345,6 +345,93 @@ static json_t *modal_json(const ctx_t *x, const gr_study_case_t *c) {
   return o;
 }
 
+/* ---- the unbalance response ---- */
+
+/* What the linear model leaves out, in docs/forced-response.md's words. */
+static const char RESPONSE_LINEAR_NOTE[] =
+    "Linear model, as the modes and the Campbell diagram: the mesh acts with its mean stiffness and the "
+    "teeth are taken in contact (backlash ignored, the dead zone never opened); the bearings act with their "
+    "in-contact stiffness (the clearance is not in this response). The mesh stiffness variation and the "
+    "transmission error are not excitations here: they belong to the time response. Where the teeth "
+    "separate or a journal leaves contact inside its clearance, the sweeps and snapshots describe the "
+    "machine, not this response (docs/forced-response.md, Limitations).";
+
+static const char *shaft_of(const gr_system_t *sys, size_t shaft) {
+  return shaft < sys->n_shafts ? sys->shafts[shaft].name : "?";
+}
+
+static json_t *response_json(const ctx_t *x, const gr_study_case_t *c) {
+  const gr_study_response_t *u = &c->response;
+  if (!u->have)
+    return json_null();
+  const gr_unbalance_response_t *r = &u->r;
+  const gr_system_t *sys = &c->study.system;
+  const size_t np = r->n_probes, nc = r->n_components;
+  char prefix[GR_NAME_MAX + 16], data[160];
+  gr__report_case_prefix(c, prefix, sizeof prefix);
+  snprintf(data, sizeof data, "data/%sresponse.csv", prefix);
+  json_t *o = json_object(), *comps = json_array(), *probes = json_array(), *peaks = json_array(),
+         *unb = json_array();
+  json_object_set_new(o, "figure", c->variant ? json_null() : figure(x, "fig/response", data));
+  json_object_set_new(o, "figure_phase", c->variant ? json_null() : figure(x, "fig/response-phase", data));
+  json_object_set_new(o, "data", existing(x, data));
+  json_object_set_new(o, "from_rpm", json_real(r->speeds[0] * GR_RPM_PER_RAD_S));
+  json_object_set_new(o, "to_rpm", json_real(r->speeds[r->n_speeds - 1] * GR_RPM_PER_RAD_S));
+  json_object_set_new(o, "step_rpm", json_real(u->step * GR_RPM_PER_RAD_S));
+  json_object_set_new(o, "speeds", json_integer((json_int_t)r->n_speeds));
+  json_object_set_new(o, "range_from_rpm", json_real(u->range_from * GR_RPM_PER_RAD_S));
+  json_object_set_new(o, "range_to_rpm", json_real(u->range_to * GR_RPM_PER_RAD_S));
+  json_object_set_new(o, "linear_note", json_string(RESPONSE_LINEAR_NOTE));
+  for (size_t g = 0; g < sys->n_gears; ++g)
+    if (sys->gears[g].eccentricity > 0)
+      json_array_append_new(unb, json_pack("{s:s, s:s, s:f, s:f}", "gear", sys->gears[g].name, "shaft",
+                                           shaft_of(sys, sys->gears[g].shaft), "eccentricity_um",
+                                           1e6 * sys->gears[g].eccentricity, "mass_kg", sys->gears[g].mass));
+  json_object_set_new(o, "unbalance", unb);
+  for (size_t k = 0; k < nc; ++k)
+    json_array_append_new(comps, json_pack("{s:s, s:f}", "shaft", shaft_of(sys, r->component_shaft[k]),
+                                           "spin_ratio", r->component_ratio[k]));
+  json_object_set_new(o, "components", comps);
+  size_t n_determined = 0;
+  for (size_t p = 0; p < np; ++p) {
+    const char *shown;
+    const double k = gr__report_response_scale(&u->probes[p], &shown);
+    const size_t sm = u->max_index[p];
+    json_array_append_new(probes, json_pack("{s:s, s:s, s:s, s:f, s:f, s:f}", "name", u->probes[p].name,
+                                            "unit", u->probes[p].unit, "shown_unit", shown, "max_speed_rpm",
+                                            r->speeds[sm] * GR_RPM_PER_RAD_S, "max", r->peak[sm * np + p],
+                                            "max_shown", k * r->peak[sm * np + p]));
+    for (size_t ci = 0; ci < nc; ++ci) {
+      const size_t pc = p * nc + ci;
+      for (size_t j = 0; j < u->n_peaks[pc]; ++j) {
+        const gr_af_peak_t *pk = &u->peaks[pc * GR_STUDY_RESPONSE_PEAKS + j];
+        n_determined += pk->determined;
+        const char *why =
+            pk->determined ? ""
+            : isnan(pk->n1) && isnan(pk->n2)
+                ? "not determined: the curve does not fall to peak/√2 on either side inside the "
+                  "range"
+            : isnan(pk->n1) ? "not determined: the curve does not fall to peak/√2 below the peak "
+                              "inside the range"
+                            : "not determined: the curve does not fall to peak/√2 above the peak "
+                              "inside the range";
+        json_array_append_new(
+            peaks, json_pack("{s:s, s:s, s:f, s:f, s:f, s:s, s:o, s:o, s:o, s:b, s:s}", "probe",
+                             u->probes[p].name, "shaft", shaft_of(sys, r->component_shaft[ci]), "speed_rpm",
+                             pk->speed * GR_RPM_PER_RAD_S, "amplitude", pk->amplitude, "amplitude_shown",
+                             k * pk->amplitude, "shown_unit", shown, "n1_rpm", num(pk->n1 * GR_RPM_PER_RAD_S),
+                             "n2_rpm", num(pk->n2 * GR_RPM_PER_RAD_S), "af", num(pk->af), "determined",
+                             pk->determined, "note", why));
+      }
+    }
+  }
+  json_object_set_new(o, "probes", probes);
+  json_object_set_new(o, "has_peaks", json_boolean(json_array_size(peaks) > 0));
+  json_object_set_new(o, "peaks", peaks);
+  json_object_set_new(o, "peaks_determined", json_integer((json_int_t)n_determined));
+  return o;
+}
+
 /* ---- sweeps ---- */
 
 static json_t *bands_json(const gr_study_sweep_t *s) {
@@ -541,6 +628,7 @@ static json_t *variant_json(const ctx_t *x, const gr_study_case_t *v) {
   json_object_set_new(o, "verdict", case_verdict(v));
   json_object_set_new(o, "criteria", criteria_json(v));
   json_object_set_new(o, "modal", modal_json(x, v));
+  json_object_set_new(o, "response", response_json(x, v));
   json_object_set_new(o, "sweeps", sweeps_json(x, v));
   json_object_set_new(o, "comparison", comparison_json(base, v));
   return o;
@@ -642,6 +730,7 @@ json_t *gr__report_summary(const gr_study_result_t *res, const gr__summary_info_
   json_object_set_new(s, "criteria", criteria_json(base));
   json_object_set_new(s, "model", model_json(&x));
   json_object_set_new(s, "modal", modal_json(&x, base));
+  json_object_set_new(s, "response", response_json(&x, base));
   json_object_set_new(s, "sweeps", sweeps_json(&x, base));
   json_object_set_new(s, "snapshots", snapshots_json(&x));
   for (size_t v = 0; v < res->n_variants; ++v)

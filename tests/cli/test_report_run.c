@@ -8,6 +8,7 @@
 
 #include <cmocka.h>
 #include <jansson.h>
+#include <math.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -133,6 +134,125 @@ static void check_schema_doc(const json_t *summary) {
   free(md);
 }
 
+static double real_at(const json_t *o, const char *key) {
+  const json_t *v = json_object_get(o, key);
+  if (!json_is_number(v))
+    fail_msg("'%s' is not a number", key);
+  return json_number_value(v);
+}
+
+static void assert_close(double a, double b, double rel) {
+  if (!(fabs(a - b) <= rel * fmax(fabs(a), fabs(b))))
+    fail_msg("%.10g and %.10g differ by more than %g relative", a, b, rel);
+}
+
+/* summary.json's unbalance response, its CSV and its criteria against `gearrotor response --json` of the
+ * same study, speeds and probes (tests/data/report-smoke.yaml: 0 to 9600 rpm by 40 rpm). */
+static void check_response(const json_t *s, const char *csv_path) {
+  const json_t *r = json_object_get(s, "response");
+  assert_true(json_is_object(r));
+  assert_int_equal(json_integer_value(json_object_get(r, "speeds")), 241);
+  assert_close(real_at(r, "to_rpm"), 9600, 1e-12);
+  assert_string_equal(json_string_value(json_object_get(r, "data")), "data/response.csv");
+  assert_non_null(strstr(json_string_value(json_object_get(r, "linear_note")), "backlash"));
+  static char out[1 << 22];
+  const int rc = run("response '" GR_SOURCE_DIR "/tests/data/report-smoke.yaml' --from 0 --to 9600 --step 40 "
+                     "--probe pinion.x --probe pinion.y --probe wheel.x --json",
+                     out, sizeof out);
+  assert_int_equal(rc, 0);
+  json_error_t e;
+  json_t *cli = json_loads(out, 0, &e);
+  assert_non_null(cli);
+  const json_t *cp = json_object_get(cli, "probes"), *sp = json_object_get(r, "probes");
+  assert_int_equal(json_array_size(cp), 3);
+  assert_int_equal(json_array_size(sp), 3);
+  size_t n_peaks = 0;
+  for (size_t p = 0; p < 3; ++p) {
+    const json_t *a = json_array_get(cp, p), *b = json_array_get(sp, p);
+    assert_string_equal(json_string_value(json_object_get(a, "name")),
+                        json_string_value(json_object_get(b, "name")));
+    const json_t *mx = json_object_get(a, "max");
+    assert_close(real_at(mx, "amplitude"), real_at(b, "max"), 1e-9);
+    assert_close(real_at(mx, "speed_rpm"), real_at(b, "max_speed_rpm"), 1e-12);
+    /* Every peak of the command's components is a row of the report's table, with the same AF. */
+    size_t ci;
+    const json_t *comp;
+    json_array_foreach(json_object_get(a, "components"), ci, comp) {
+      size_t ki;
+      const json_t *pk;
+      json_array_foreach(json_object_get(comp, "peaks"), ki, pk) {
+        bool found = false;
+        size_t ri;
+        const json_t *row;
+        json_array_foreach(json_object_get(r, "peaks"), ri, row) {
+          if (strcmp(json_string_value(json_object_get(row, "probe")),
+                     json_string_value(json_object_get(a, "name"))) ||
+              strcmp(json_string_value(json_object_get(row, "shaft")),
+                     json_string_value(json_object_get(comp, "shaft"))) ||
+              fabs(real_at(row, "speed_rpm") - real_at(pk, "speed_rpm")) > 1e-6)
+            continue;
+          found = true;
+          assert_close(real_at(row, "amplitude"), real_at(pk, "amplitude"), 1e-9);
+          assert_int_equal(json_is_true(json_object_get(row, "determined")),
+                           json_is_true(json_object_get(pk, "determined")));
+          if (json_is_true(json_object_get(pk, "determined")))
+            assert_close(real_at(row, "af"), real_at(pk, "af"), 1e-9);
+        }
+        if (!found)
+          fail_msg("the peak of %s at %.1f rpm is not in summary.json",
+                   json_string_value(json_object_get(a, "name")), real_at(pk, "speed_rpm"));
+        ++n_peaks;
+      }
+    }
+  }
+  assert_int_equal(n_peaks, json_array_size(json_object_get(r, "peaks")));
+  assert_true(n_peaks >= 1);
+  /* The lightly damped first mode (zeta 0.0045): a sharp 1X peak near 8650 rpm with a determined AF. */
+  const json_t *pk0 = json_array_get(json_object_get(r, "peaks"), 0);
+  assert_true(json_is_true(json_object_get(pk0, "determined")));
+  assert_true(real_at(pk0, "speed_rpm") > 8400 && real_at(pk0, "speed_rpm") < 8900);
+  assert_true(real_at(pk0, "af") > 20);
+  /* The CSV: one row per speed, pinion.x's combined peak in um as the command's. */
+  char *csv = slurp(csv_path);
+  size_t rows = 0;
+  for (const char *c = csv; *c; ++c)
+    rows += *c == '\n';
+  assert_int_equal(rows, 1 + 241);
+  assert_int_equal(strncmp(csv, "speed_rpm,pinion.x_peak_um,pinion.x_orbit_peak_um,", 50), 0);
+  const json_t *peak = json_object_get(json_array_get(cp, 0), "peak");
+  const char *line = csv;
+  for (size_t k = 0; k < 200; ++k) /* the header and 199 rows: the row of speed 199 x 40 = 7960 rpm */
+    line = strchr(line, '\n') + 1;
+  double rpm, v;
+  assert_int_equal(sscanf(line, "%lf,%lf", &rpm, &v), 2);
+  assert_close(rpm, 7960, 1e-12);
+  assert_close(v * 1e-6, json_number_value(json_array_get(peak, 199)), 1e-8);
+  free(csv);
+  json_decref(cli);
+  /* The criteria: 5 mm at pinion.x passes; 20 um at every probe from 2000 rpm fails at the 1X peak,
+   * naming the worst probe and speed. */
+  size_t ki, n_seen = 0;
+  const json_t *k;
+  json_array_foreach(json_object_get(s, "criteria"), ki, k) {
+    if (strcmp(json_string_value(json_object_get(k, "kind")), "max_unbalance_response"))
+      continue;
+    const char *name = json_string_value(json_object_get(k, "name")),
+               *detail = json_string_value(json_object_get(k, "detail"));
+    if (strstr(name, "pinion.x")) {
+      assert_true(json_is_true(json_object_get(k, "passed")));
+      assert_non_null(strstr(name, "0-9600 rpm"));
+    } else {
+      assert_false(json_is_true(json_object_get(k, "passed")));
+      assert_non_null(strstr(name, "every probe 2000-9600 rpm"));
+      assert_non_null(strstr(detail, "at pinion.y, 86"));
+      assert_non_null(strstr(detail, "limit 20 um"));
+      assert_non_null(strstr(detail, "above the limit"));
+    }
+    ++n_seen;
+  }
+  assert_int_equal(n_seen, 2);
+}
+
 static void test_report_folder(void **state) {
   (void)state;
   int rc = system("rm -rf " OUT);
@@ -165,7 +285,13 @@ static void test_report_folder(void **state) {
                          "data/variant-long-shaft/modes.csv",
                          "data/variant-long-shaft/critical-speeds.csv",
                          "data/variant-long-shaft/sweep-speed-points.csv",
-                         "data/variant-long-shaft/sweep-speed-poincare.csv"};
+                         "data/variant-long-shaft/sweep-speed-poincare.csv",
+                         "data/response.csv",
+                         "fig/response.png",
+                         "fig/response.svg",
+                         "fig/response-phase.png",
+                         "fig/response-phase.svg",
+                         "data/variant-long-shaft/response.csv"};
   for (size_t i = 0; i < sizeof files / sizeof files[0]; ++i) {
     char path[512];
     snprintf(path, sizeof path, "%s/%s", dir, files[i]);
@@ -176,6 +302,13 @@ static void test_report_folder(void **state) {
   assert_true(check_links(html, dir) >= 10);
   assert_non_null(strstr(html, "</html>"));
   assert_non_null(strstr(html, "separation_margin"));
+  /* The unbalance response section: figures, tables and what the linear model leaves out. */
+  assert_non_null(strstr(html, "<section id=\"response\">"));
+  assert_non_null(strstr(html, "src=\"fig/response.png\""));
+  assert_non_null(strstr(html, "src=\"fig/response-phase.png\""));
+  assert_non_null(strstr(html, "What the linear model leaves out"));
+  assert_non_null(strstr(html, "backlash ignored"));
+  assert_non_null(strstr(html, "max_unbalance_response"));
   free(html);
 
   json_error_t e;
@@ -257,6 +390,7 @@ static void test_report_folder(void **state) {
   assert_non_null(record);
   assert_non_null(strstr(record, "by shooting"));
   assert_non_null(strstr(record, "record = its cycle repeated"));
+  check_response(s, OUT "/report-smoke/data/response.csv");
   check_schema_doc(s);
   json_decref(s);
 
