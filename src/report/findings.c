@@ -418,6 +418,38 @@ static void criteria_findings(const json_t *summary, json_t *out) {
   json_array_append_new(out, json_string(l.text));
 }
 
+/* The unbalance response in one sentence: where it is largest, and the sharpest determined peak. */
+static void response_findings(const json_t *summary, json_t *out) {
+  const json_t *r = json_object_get(summary, "response");
+  if (!json_is_object(r))
+    return;
+  line_t l = {.len = 0};
+  const json_t *best = NULL, *p;
+  size_t i;
+  json_array_foreach(json_object_get(r, "probes"), i, p) {
+    if (!best || num(p, "max_shown") > num(best, "max_shown"))
+      best = p;
+  }
+  if (!best)
+    return;
+  put(&l, "Unbalance response (linear, %.0f–%.0f rpm): largest %.3g %s 0-peak at %s, %.0f rpm",
+      num(r, "from_rpm"), num(r, "to_rpm"), num(best, "max_shown"),
+      !strcmp(str(best, "shown_unit"), "um") ? "µm" : str(best, "shown_unit"), str(best, "name"),
+      num(best, "max_speed_rpm"));
+  const json_t *sharp = NULL;
+  json_array_foreach(json_object_get(r, "peaks"), i, p) {
+    if (json_is_true(json_object_get(p, "determined")) && (!sharp || num(p, "af") > num(sharp, "af")))
+      sharp = p;
+  }
+  if (sharp)
+    put(&l, "; its sharpest peak at %.0f rpm has AF %.3g (%s, %s unbalance)", num(sharp, "speed_rpm"),
+        num(sharp, "af"), str(sharp, "probe"), str(sharp, "shaft"));
+  else
+    put(&l, "; no peak with a determined AF in the range");
+  put(&l, ". Backlash and bearing clearance are not in this model.");
+  json_array_append_new(out, json_string(l.text));
+}
+
 json_t *gr__report_findings(const json_t *summary) {
   json_t *out = json_array();
   size_t i;
@@ -430,6 +462,7 @@ json_t *gr__report_findings(const json_t *summary) {
     json_array_append_new(
         out, json_string("No Campbell diagram in this study: its criteria judge no critical speed, "
                          "so its verdict says nothing about resonances in the operating range."));
+  response_findings(summary, out);
   json_array_foreach(json_object_get(summary, "sweeps"), i, o) {
     sweep_findings(o, out);
   }

@@ -180,9 +180,31 @@ static void test_no_campbell_said(void **state) {
   json_decref(s);
 }
 
+/* The unbalance response: the largest amplitude and the sharpest determined peak, in one sentence. */
+static void test_response_finding(void **state) {
+  (void)state;
+  json_t *s =
+      json_pack("{s:{s:f, s:f, s:[{s:s, s:s, s:f, s:f}, {s:s, s:s, s:f, s:f}], s:[{s:s, s:s, s:f, s:f, s:b}, "
+                "{s:s, s:s, s:f, s:o, s:b}]}}",
+                "response", "from_rpm", 0.0, "to_rpm", 9600.0, "probes", "name", "pinion.x", "shown_unit",
+                "um", "max_shown", 19.22, "max_speed_rpm", 8660.0, "name", "wheel.y", "shown_unit", "um",
+                "max_shown", 79.5, "max_speed_rpm", 8660.0, "peaks", "probe", "wheel.y", "shaft", "driver",
+                "speed_rpm", 8659.5, "af", 110.2, "determined", 1, "probe", "pinion.x", "shaft", "driven",
+                "speed_rpm", 9580.0, "af", json_null(), "determined", 0);
+  json_t *f = gr__report_findings(s);
+  assert_int_equal(json_array_size(f), 1);
+  assert_string_equal(finding(f, 0),
+                      "Unbalance response (linear, 0–9600 rpm): largest 79.5 µm 0-peak at wheel.y, "
+                      "8660 rpm; its sharpest peak at 8660 rpm has AF 110 (wheel.y, driver "
+                      "unbalance). Backlash and bearing clearance are not in this model.");
+  json_decref(f);
+  json_decref(s);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_single_band_reads_throughout),
+      cmocka_unit_test(test_response_finding),
       cmocka_unit_test(test_departures_listed_worst_first),
       cmocka_unit_test(test_continuation_bifurcations_named),
       cmocka_unit_test(test_variant_states_width_change_and_rms),
