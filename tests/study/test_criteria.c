@@ -453,8 +453,50 @@ static void test_long_lists_are_cut(void **state) {
   assert_true(strlen(r.detail) < sizeof r.detail);
 }
 
+/* max_unbalance_response on a response made by hand: 5 speeds 0..4000 rpm, two probes, the worst
+ * probe and speed named, the range clipped to the response's speeds, one probe or all. */
+static void test_max_unbalance_response(void **state) {
+  (void)state;
+  double speeds[5], peak[10];
+  for (size_t s = 0; s < 5; ++s) {
+    speeds[s] = 1000.0 * (double)s * RPM;
+    peak[s * 2 + 0] = 1e-6 * (double)(s + 1); /* pinion.x: 1 .. 5 um */
+    peak[s * 2 + 1] = s == 3 ? 40e-6 : 2e-6;  /* pinion.y: 40 um at 3000 rpm */
+  }
+  gr_unbalance_response_t r = {.n_speeds = 5, .speeds = speeds, .n_probes = 2, .peak = peak};
+  const char *names[] = {"pinion.x", "pinion.y"}, *units[] = {"m", "m"};
+  gr_criterion_result_t out;
+  assert_int_equal(gr_criterion_max_unbalance_response(&r, names, units, 0, 0, INFINITY, 10e-6, &out, NULL),
+                   GR_OK);
+  assert_int_equal(out.kind, GR_CRITERION_MAX_UNBALANCE_RESPONSE);
+  assert_true(out.passed);
+  assert_true(fabs(out.value - 5e-6) < 1e-15);
+  assert_string_equal(out.name, "max_unbalance_response pinion.x 0-4000 rpm");
+  assert_contains(out.detail, "5 um at pinion.x, 4000 rpm (limit 10 um) over 5 speeds");
+  assert_int_equal(gr_criterion_max_unbalance_response(&r, names, units, SIZE_MAX, 500 * RPM, 3500 * RPM,
+                                                       10e-6, &out, NULL),
+                   GR_OK);
+  assert_false(out.passed);
+  assert_true(fabs(out.value - 40e-6) < 1e-15);
+  assert_string_equal(out.limit, "<= 10 um");
+  assert_contains(out.name, "every probe 500-3500 rpm");
+  assert_contains(out.detail, "40 um at pinion.y, 3000 rpm");
+  assert_contains(out.detail, "over 3 speeds");
+  assert_contains(out.detail, "above the limit at 1 speed between 3000 rpm and 3000 rpm");
+  /* a range that holds no speed of the response, and bad input */
+  assert_int_equal(
+      gr_criterion_max_unbalance_response(&r, names, units, 1, 1200 * RPM, 1800 * RPM, 10e-6, &out, NULL),
+      GR_OK);
+  assert_string_equal(out.measured, "no value");
+  assert_int_equal(gr_criterion_max_unbalance_response(&r, names, units, 2, 0, INFINITY, 1e-6, &out, NULL),
+                   GR_E_INPUT);
+  assert_int_equal(gr_criterion_max_unbalance_response(&r, names, units, 0, 0, INFINITY, NAN, &out, NULL),
+                   GR_E_INPUT);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_max_unbalance_response),
       cmocka_unit_test(test_no_chaos_band_inside),
       cmocka_unit_test(test_no_chaos_outside_range_and_undetermined),
       cmocka_unit_test(test_no_chaos_width_clipped),
