@@ -164,8 +164,20 @@ static gr_status case_memory(const gr_study_t *study, const gr_variant_t *var, s
       per_worker += gr_model_build_bytes(point_dof, study->solver.reduction != GR_REDUCTION_NONE);
     integrator = fmax(integrator, per_worker);
   }
-  out->sweeps = a->n_sweeps ? model + shapes + points_memory + workers * (record + integrator) : 0;
-  out->kept = model + shapes + points_memory;
+  /* The unbalance response, after the modes (counted in their stage): one complex dynamic stiffness
+   * factored in place, and the response kept for the report: per speed, probe and shaft a complex
+   * amplitude, the orbit's semi-axes and sense, and per speed and probe the combined values. */
+  double response = 0;
+  if (a->response) {
+    const double top = a->response_to > 0 ? a->response_to : 1.2 * study->operating.speed_max;
+    const double step = a->response_step > 0 ? a->response_step : (top - a->response_from) / 399.0;
+    const double ns = step > 0 ? floor((top - a->response_from) / step + 1e-9) + 1 : 1;
+    const double np = a->n_response_probes ? (double)a->n_response_probes : 2.0 * (double)sys->n_gears;
+    response = ns * ((double)sys->n_shafts * np * (16 + 8 + 8 + 1) + np * 16 + 8);
+    out->modes = fmax(out->modes, model + shapes + 2 * n2 + response);
+  }
+  out->sweeps = a->n_sweeps ? model + shapes + response + points_memory + workers * (record + integrator) : 0;
+  out->kept = model + shapes + response + points_memory;
   return GR_OK;
 }
 
