@@ -284,6 +284,39 @@ void gr_frf_free(gr_frf_t *frf);
 /* H at sample k as receptance, mobility (i w H) or accelerance (-w^2 H). */
 double complex gr_frf_value(const gr_frf_t *frf, size_t k, gr_frf_kind kind);
 
+/* ---- Undamped critical-speed map (src/modal/ucs.c, docs/forced-response.md) ----
+ *
+ * The undamped critical speeds against the bearings' stiffness (API 684's UCS map): for each value k
+ * (N/m), every bearing's radial stiffness set to k in both directions (kxx = kyy = k, kxy = kyx = 0; the
+ * bearings' axial, tilt and torsional stiffness and everything else of the model kept), damping
+ * removed (C = 0), the driver speeds W where a mode whirls at the excitation frequency order * W:
+ *   (K(k) - w^2 M + i w W G) phi = 0,  w = order W  <=>  K(k) phi = w^2 (M - i G / order) phi,
+ * a generalised eigenproblem solved directly (LAPACK zggev, gyroscopics included), so no speed grid and
+ * no tracking. Its real positive roots w^2 are the synchronous crossings of the Campbell diagram; the
+ * map keeps those whose mode is lateral or coupled (gr_mode_t.kind) and does not whirl backward, in
+ * ascending speed. order: 1 for 1X of the driver, |spin ratio| for 1X of another shaft (> 0). */
+typedef struct {
+  size_t n_k;
+  double *k; /* the bearing stiffness values, N/m */
+  size_t count;
+  double order;
+  /* n_k x count, k-major ([i * count + j]): driver speed of critical j at k[i], rad/s (NaN: fewer
+   * criticals), its frequency (Hz), the mode's kind and whirl there */
+  double *speed;
+  double *f_hz;
+  gr_mode_kind *kind;
+  gr_whirl *whirl;
+  size_t n_bearings;
+  double *bearing_kxx, *bearing_kyy; /* per bearing: the model's in-contact radial stiffness, N/m */
+} gr_ucs_t;
+
+/* A k of 0 solves the model with its own bearings (their kxx, kyy, kxy, kyx, each its own): the
+ * machine's undamped criticals as built. GR_E_INPUT for no k, a k that is not finite and >= 0, count 0 or an
+ * order that is not > 0. */
+gr_status gr_ucs(const gr_model_t *model, const double *k, size_t n_k, size_t count, double order,
+                 gr_ucs_t *out, gr_error_t *err);
+void gr_ucs_free(gr_ucs_t *u);
+
 #ifdef __cplusplus
 }
 #endif

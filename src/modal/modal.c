@@ -1226,6 +1226,10 @@ gr_status gr__modal_ctx_solve(gr__modal_ctx_t *ctx, double speed, size_t n_low, 
   return GR_OK;
 }
 
+void gr__modal_split_pair(const gr__modal_ctx_t *ctx, double complex *p0, double complex *p1) {
+  split_degenerate_pair(ctx, p0, p1);
+}
+
 /* m keeps the zeta_accuracy of the solve that found lambda. */
 void gr__modal_describe(gr__modal_ctx_t *ctx, double complex *phi, double complex lambda, gr_mode_t *m) {
   normalise(phi, ctx->n);

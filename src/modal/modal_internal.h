@@ -183,6 +183,9 @@ gr_status gr__projection_build(gr__modal_ctx_t *ctx, size_t n_low, double w_need
 void gr__projection_free(gr__projection_t *p);
 /* Fills a non-rigid mode's numbers, energy shares, kind and whirl from its eigenvalue and shape;
  * normalises phi (largest entry 1). Uses ctx's scratch: one thread per context. */
+/* A degenerate pair's two shapes rotated into the most backward (p0) and most forward (p1) combinations,
+ * as gr_modal_solve does for its modes (the undamped critical-speed map's roots without gyroscopics). */
+void gr__modal_split_pair(const gr__modal_ctx_t *ctx, double complex *p0, double complex *p1);
 void gr__modal_describe(gr__modal_ctx_t *ctx, double complex *phi, double complex lambda, gr_mode_t *m);
 
 /* A context for another thread: shares src's speed-independent data (read-only), owns its own

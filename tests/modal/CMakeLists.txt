@@ -15,3 +15,5 @@ gr_test(test_modal_forced SOURCES test_forced.c fixture.c LIBS gr_study gr_confi
 # Damping ratios below the eigensolver's accuracy are 0 (friswell-5.9.1 undamped, seed-baseline damped).
 gr_test(test_modal_damping SOURCES test_modal_damping.c LIBS gr_study gr_config gr_modal gr_model)
 target_include_directories(test_modal_damping PRIVATE ${PROJECT_SOURCE_DIR}/src/modal)
+# Undamped critical-speed map: pinned and rigid-body limits, monotonic in k, the Campbell crossing.
+gr_test(test_modal_ucs SOURCES test_ucs.c LIBS gr_study gr_config gr_modal gr_model)
