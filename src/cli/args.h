@@ -27,6 +27,14 @@ typedef struct {
 
 typedef struct {
   gr_cli_common_t c;
+  const char *csv, *fig;
+  double from, to;
+  bool have_from, have_to;
+  long points, count;
+} ucs_args_t;
+
+typedef struct {
+  gr_cli_common_t c;
   const char *shapes;
   double speed;
   bool speed_given;

@@ -646,3 +646,58 @@ const gr_cli_spec_t gr_cli_kv_spec = {
     .max_files = 1,
     .binds = kv_binds,
     .n_binds = sizeof kv_binds / sizeof kv_binds[0]};
+
+static const gr_opt_id ucs_options[] = {GR_OPT_UCS_FROM, GR_OPT_UCS_TO,  GR_OPT_UCS_POINTS, GR_OPT_UCS_COUNT,
+                                        GR_OPT_UCS_CSV,  GR_OPT_UCS_FIG, GR_OPT_JSON,       GR_OPT_SET};
+
+static const gr_cli_bind_t ucs_binds[] = {
+    GR_BIND_DOUBLE_GIVEN(ucs_args_t, GR_OPT_UCS_FROM, from, have_from),
+    GR_BIND_DOUBLE_GIVEN(ucs_args_t, GR_OPT_UCS_TO, to, have_to),
+    GR_BIND_LONG(ucs_args_t, GR_OPT_UCS_POINTS, points),
+    GR_BIND_LONG(ucs_args_t, GR_OPT_UCS_COUNT, count),
+    GR_BIND_TEXT(ucs_args_t, GR_OPT_UCS_CSV, csv),
+    GR_BIND_TEXT(ucs_args_t, GR_OPT_UCS_FIG, fig),
+};
+
+const gr_cli_spec_t gr_cli_ucs_spec = {
+    .name = "ucs",
+    .usage =
+        "Usage: gearrotor ucs FILE [--from N/M] [--to N/M] [--points P] [--count C] [--csv OUT.csv]\n"
+        "                     [--fig BASE] [--json] [--set KEY=VALUE ...]\n"
+        "\n"
+        "Undamped critical-speed map (API 684): the critical speeds of the machine against the stiffness of\n"
+        "its bearings. At each stiffness k of the range every bearing's radial stiffness is set to k in "
+        "both\n"
+        "directions (no cross-coupling; its axial, tilt and torsional stiffness stay the study's), damping "
+        "is\n"
+        "removed, and the speeds W where a mode whirls at the shaft's speed are solved for directly, with\n"
+        "gyroscopics: K(k) phi = w^2 (M - i G / r) phi, w = r W, r the shaft's speed over the driver's. "
+        "Kept:\n"
+        "lateral and coupled modes that do not whirl backward (forward, mixed or planar), the lowest C.\n"
+        "Every shaft's own 1X is solved: on a gear pair the driven shaft turns at z1/z2 of the driver, so "
+        "its\n"
+        "unbalance meets the modes at other driver speeds. The bearings' own in-contact stiffness is "
+        "printed\n"
+        "and drawn across the map: where the curves cross it are the undamped criticals of the machine as\n"
+        "built. Left of the map the criticals are the rigid rotor bouncing and rocking on its bearings; "
+        "right\n"
+        "of it they tend to the shaft's frequencies on rigid (pinned) supports. Speeds are driver rpm.\n"
+        "Details and formulas: docs/forced-response.md, 'Undamped critical-speed map'.\n"
+        "\n",
+    .options = ucs_options,
+    .n_options = sizeof ucs_options / sizeof ucs_options[0],
+    .trailer =
+        "JSON: {\"study\", \"k_n_per_m\", \"bearings\": [{\"name\", \"kxx\", \"kyy\"}], \"shafts\": "
+        "[{\"shaft\", \"order\",\n"
+        "\"criticals\": [{\"number\", \"speed_rpm\", \"f_hz\", \"kind\", \"whirl\"}] (arrays over k), "
+        "\"at_bearings\": [{\"speed_rpm\",\n"
+        "\"kind\", \"whirl\"}]}]} (at_bearings: at the bearings' own stiffness; null where fewer "
+        "criticals).\n"
+        "\n"
+        "Exit status: 0 success, 2 bad input or usage, 3 numerical failure, 4 I/O error.\n"
+        "\n"
+        "Example: gearrotor ucs examples/seed-baseline.yaml --from 1e6 --to 1e11 --points 51 --fig ucs\n",
+    .min_files = 1,
+    .max_files = 1,
+    .binds = ucs_binds,
+    .n_binds = sizeof ucs_binds / sizeof ucs_binds[0]};

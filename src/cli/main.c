@@ -19,6 +19,8 @@ static const gr_cli_command_t commands[] = {
      gr_cli_campbell},
     {"kv", "ISO 6336-1 dynamic factor K_v of the gear meshes against speed, with n_E1", &gr_cli_kv_spec,
      gr_cli_kv},
+    {"ucs", "undamped critical-speed map: critical speeds against a common bearing stiffness",
+     &gr_cli_ucs_spec, gr_cli_ucs},
     {"simulate", "nonlinear time response at one speed (probes, RMS, CSV)", &gr_cli_simulate_spec,
      gr_cli_simulate},
     {"sweep", "speed sweep of the time response: bifurcation-diagram data", &gr_cli_sweep_spec, gr_cli_sweep},

@@ -258,6 +258,24 @@ static const gr_cli_option_t table[] = {
      "labelled with its speed and AF; frf: the magnitude against frequency (log) with the damped natural "
      "frequencies marked, and the phase in BASE-phase.png/.svg",
      NULL, 0, 0, false},
+    {GR_OPT_UCS_FROM, "--from", NULL, 0, GR_ARG_NUMBER, "N/M",
+     "lowest bearing stiffness of the map, N/m (a bare number, e.g. 1e5)", "the bearings' lowest / 1000", 0,
+     0, true},
+    {GR_OPT_UCS_TO, "--to", NULL, 0, GR_ARG_NUMBER, "N/M", "highest bearing stiffness of the map, N/m",
+     "the bearings' highest x 1000", 0, 0, true},
+    {GR_OPT_UCS_POINTS, "--points", NULL, 0, GR_ARG_COUNT, "P",
+     "stiffness values, spaced equally on a log scale (one complex generalised eigenproblem each, per shaft)",
+     "49", 2, 10000, false},
+    {GR_OPT_UCS_COUNT, "--count", NULL, 0, GR_ARG_COUNT, "C", "critical speeds per stiffness value", "3", 1,
+     50, false},
+    {GR_OPT_UCS_CSV, "--csv", NULL, 0, GR_ARG_PATH, "OUT.csv",
+     "write the map as CSV: one row per stiffness value, a column per shaft and critical (rpm)", NULL, 0, 0,
+     false},
+    {GR_OPT_UCS_FIG, "--fig", NULL, 0, GR_ARG_PATH, "BASE",
+     "draw BASE.png and BASE.svg: critical speed (rpm) against bearing stiffness (N/m), log-log, one curve "
+     "per critical (1X driver solid, other shafts dashed), the bearings' own stiffness as labelled vertical "
+     "lines",
+     NULL, 0, 0, false},
 };
 
 const gr_cli_option_t *gr_cli_option(gr_opt_id id) {

@@ -114,6 +114,13 @@ typedef enum {
   GR_OPT_FRF_KIND,
   GR_OPT_FRF_GRID,
   GR_OPT_FORCED_FIG,
+  /* ucs */
+  GR_OPT_UCS_FROM,
+  GR_OPT_UCS_TO,
+  GR_OPT_UCS_POINTS,
+  GR_OPT_UCS_COUNT,
+  GR_OPT_UCS_CSV,
+  GR_OPT_UCS_FIG,
   GR_OPT_COUNT_
 } gr_opt_id;
 

@@ -81,3 +81,8 @@ gr_test(test_cli_forced SOURCES test_cli_forced.c LIBS PkgConfig::GR_JANSSON)
 target_compile_definitions(test_cli_forced PRIVATE GR_CLI_PATH="$<TARGET_FILE:gearrotor-cli>"
                                                    GR_FIG_BASE="${CMAKE_CURRENT_BINARY_DIR}/cli-forced")
 add_dependencies(test_cli_forced gearrotor-cli)
+# The undamped critical-speed map command: ucs.
+gr_test(test_cli_ucs SOURCES test_cli_ucs.c LIBS PkgConfig::GR_JANSSON)
+target_compile_definitions(test_cli_ucs PRIVATE GR_CLI_PATH="$<TARGET_FILE:gearrotor-cli>"
+                                                GR_FIG_BASE="${CMAKE_CURRENT_BINARY_DIR}/cli-ucs")
+add_dependencies(test_cli_ucs gearrotor-cli)
