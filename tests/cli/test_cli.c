@@ -462,8 +462,8 @@ static void test_run_set(void **state) {
 /* Every command's --help lists the common options it takes, from the one table. */
 static void test_help_common_options(void **state) {
   (void)state;
-  const char *with_set[] = {"run",   "check",  "modes",    "campbell", "static", "simulate",
-                            "sweep", "render", "lyapunov", "continue", "mesh",   "kv"};
+  const char *with_set[] = {"run",    "check",    "modes",    "campbell", "static", "simulate", "sweep",
+                            "render", "lyapunov", "continue", "mesh",     "kv",     "ucs"};
   for (size_t i = 0; i < sizeof with_set / sizeof with_set[0]; ++i) {
     char args[64];
     snprintf(args, sizeof args, "%s --help", with_set[i]);

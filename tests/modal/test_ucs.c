@@ -21,7 +21,8 @@
  * - Monotonic: every critical is non-decreasing in k (a stiffer support cannot lower a Rayleigh quotient;
  *   with gyroscopics the synchronous roots of a definite pencil follow the same rule).
  * - Consistency: at the book's 1 MN/m, gr_modal_solve at each critical driver speed has a forward mode
- *   at that frequency (the 1X line's crossing of the Campbell diagram).
+ *   at that frequency (the 1X line's crossing of the Campbell diagram); the same on the geared seed
+ *   system for 1X of both shafts.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -249,6 +250,48 @@ static void test_campbell_crossing(void **state) {
   gr_ucs_free(&u);
 }
 
+/* The geared seed system (50 mm elements), damping removed: for 1X of each shaft (r = 1 and z1/z2 = 0.8)
+ * and the bearings as built (k = 0), gr_modal_solve at each critical driver speed W has a non-backward
+ * mode at w = r W, to 1e-8: the driven shaft's order and the spin-ratio-scaled G enter as they should. */
+static void test_seed_both_shafts(void **state) {
+  (void)state;
+  gr_study_t st;
+  gr_model_t seed;
+  gr_error_t err;
+  gr_error_init(&err);
+  if (gr_config_load(GR_SOURCE_DIR "/examples/seed-baseline.yaml", &st, &err) != GR_OK)
+    fail_msg("%s", err.text);
+  for (size_t s = 0; s < st.system.n_shafts; ++s)
+    st.system.shafts[s].element_length = 0.05;
+  if (gr_study_build_model(&st, &seed, &err) != GR_OK)
+    fail_msg("%s", err.text);
+  gr_model_t m = seed;
+  m.C = calloc(seed.n_dof * seed.n_dof, sizeof *m.C);
+  assert_int_equal(m.n_shafts, 2);
+  for (size_t s = 0; s < 2; ++s) {
+    const double r = fabs(m.spin_ratio[s]), own = 0.0;
+    gr_ucs_t u;
+    if (gr_ucs(&m, &own, 1, 3, r, &u, &err) != GR_OK)
+      fail_msg("%s", err.text);
+    for (size_t j = 0; j < 3; ++j) {
+      gr_modes_t modes;
+      if (gr_modal_solve(&m, u.speed[j], &modes, &err) != GR_OK)
+        fail_msg("%s", err.text);
+      double best = INFINITY;
+      for (size_t q = 0; q < modes.n_modes; ++q)
+        if (!modes.modes[q].rigid && modes.modes[q].whirl != GR_WHIRL_BACKWARD)
+          best = fmin(best, fabs(modes.modes[q].wn_rad_s - r * u.speed[j]) / (r * u.speed[j]));
+      if (!(best <= 1e-8))
+        fail_msg("shaft %zu critical %zu at %.9g rad/s: nearest mode %.3g off", s, j + 1, u.speed[j], best);
+      gr_modes_free(&modes);
+    }
+    gr_ucs_free(&u);
+  }
+  free(m.C);
+  gr_model_free(&seed);
+  gr_study_free(&st);
+}
+
 static void test_bad_input(void **state) {
   (void)state;
   gr_error_t err;
@@ -270,6 +313,7 @@ int main(void) {
       cmocka_unit_test(test_soft_bearings_rigid_modes),
       cmocka_unit_test(test_monotonic),
       cmocka_unit_test(test_campbell_crossing),
+      cmocka_unit_test(test_seed_both_shafts),
       cmocka_unit_test(test_bad_input),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
