@@ -593,6 +593,17 @@ static double station_weight(const gr__station_t *s, const double complex *phi) 
   return s->ma * a * a + s->mb * b * b;
 }
 
+double gr__modal_forward_fraction(const gr__modal_ctx_t *ctx, const double complex *phi) {
+  double fw = 0.0, total = 0.0;
+  for (size_t s = 0; s < ctx->n_stations; s++) {
+    double f, b;
+    station_radii(&ctx->stations[s], phi, &f, &b);
+    fw += ctx->stations[s].ma * f;
+    total += ctx->stations[s].ma * (f + b);
+  }
+  return total > 0.0 ? fw / total : 0.0;
+}
+
 /* FORWARD when every significant station whirls forward, BACKWARD when every one whirls backward,
  * MIXED when both occur, NONE when the lateral share is negligible or every significant orbit is
  * planar (a degenerate pair that could not be split). */

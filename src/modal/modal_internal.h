@@ -186,6 +186,9 @@ void gr__projection_free(gr__projection_t *p);
 /* A degenerate pair's two shapes rotated into the most backward (p0) and most forward (p1) combinations,
  * as gr_modal_solve does for its modes (the undamped critical-speed map's roots without gyroscopics). */
 void gr__modal_split_pair(const gr__modal_ctx_t *ctx, double complex *p0, double complex *p1);
+/* The mass-weighted share of a shape's orbits that whirls forward, in [0, 1]: what a synchronous (forward)
+ * force such as unbalance can reach. 0 for a circular backward mode, about 1/2 for a planar one. */
+double gr__modal_forward_fraction(const gr__modal_ctx_t *ctx, const double complex *phi);
 void gr__modal_describe(gr__modal_ctx_t *ctx, double complex *phi, double complex lambda, gr_mode_t *m);
 
 /* A context for another thread: shares src's speed-independent data (read-only), owns its own

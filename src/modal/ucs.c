@@ -12,9 +12,13 @@
  * w^2 ~ 0 and dropped; infinite ones (singular right-hand side) too.
  *
  * Whirl and kind come from the modal module's classification of the root's shape (gr__modal_describe
- * with lambda = i w): the same rules as gr_modal_solve's modes. The map keeps lateral and coupled modes
- * that do not whirl backward (forward, mixed and planar ones: an isotropic rotor's backward mode is not
- * excited by unbalance; a mesh makes the rotor anisotropic, and its elliptical modes are).
+ * with lambda = i w): the same rules as gr_modal_solve's modes. The map keeps the lateral and coupled
+ * roots that unbalance can excite: those whose orbits hold a forward-whirling part
+ * (gr__modal_forward_fraction above GR_UCS_FORWARD_MIN). A circular backward mode (an isotropic rotor's)
+ * has none and is left out; a mode classified backward on an anisotropic rotor is elliptical, holds a
+ * forward part, and is kept with its whirl. Leaving all backward modes out dropped the seed system's
+ * first critical (8658 rpm, mode 1, coupled, backward at every station), the speed its unbalance response
+ * peaks at with AF 110.
  */
 #include "modal_internal.h"
 
@@ -34,6 +38,9 @@
 /* w^2 at most this fraction of the largest finite |w^2| is a rigid-body root (as modal.c's 1e-10 on
  * the undamped problem, but lower: a soft bearing's bounce mode at 1e-10 of the axial modes is real). */
 #define GR_UCS_RIGID_TOL 1e-14
+/* A root whose forward share of the orbits is below this is a circular backward whirl (its forward part
+ * is round-off): unbalance cannot excite it. */
+#define GR_UCS_FORWARD_MIN 1e-6
 /* Two roots this close (relative, in w^2) span one eigenspace (modal.c: 1e-8 in w). */
 #define GR_UCS_DEGENERATE_TOL 2e-8
 
@@ -167,7 +174,9 @@ gr_status gr_ucs(const gr_model_t *model, const double *k, size_t n_k, size_t co
         const double w = sqrt(roots[r + (size_t)p].w2);
         gr_mode_t m = {0};
         gr__modal_describe(&ctx, p ? phi2 : phi, CMPLX(0.0, w), &m);
-        if ((m.kind != GR_KIND_LATERAL && m.kind != GR_KIND_COUPLED) || m.whirl == GR_WHIRL_BACKWARD)
+        if ((m.kind != GR_KIND_LATERAL && m.kind != GR_KIND_COUPLED) ||
+            (m.whirl == GR_WHIRL_BACKWARD &&
+             gr__modal_forward_fraction(&ctx, p ? phi2 : phi) < GR_UCS_FORWARD_MIN))
           continue;
         const size_t at = i * count + found++;
         out->speed[at] = w / order;

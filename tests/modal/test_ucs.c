@@ -251,8 +251,11 @@ static void test_campbell_crossing(void **state) {
 }
 
 /* The geared seed system (50 mm elements), damping removed: for 1X of each shaft (r = 1 and z1/z2 = 0.8)
- * and the bearings as built (k = 0), gr_modal_solve at each critical driver speed W has a non-backward
- * mode at w = r W, to 1e-8: the driven shaft's order and the spin-ratio-scaled G enter as they should. */
+ * and the bearings as built (k = 0), gr_modal_solve at each critical driver speed W has a mode at w = r W,
+ * to 1e-8: the driven shaft's order and the spin-ratio-scaled G enter as they should. The driver's first
+ * critical is mode 1 near 8658 rpm, classified backward at every station but elliptical (the mesh makes
+ * the rotor anisotropic): the speed where the unbalance response peaks (docs/forced-response.md), so the
+ * map must not leave it out. */
 static void test_seed_both_shafts(void **state) {
   (void)state;
   gr_study_t st;
@@ -279,10 +282,15 @@ static void test_seed_both_shafts(void **state) {
         fail_msg("%s", err.text);
       double best = INFINITY;
       for (size_t q = 0; q < modes.n_modes; ++q)
-        if (!modes.modes[q].rigid && modes.modes[q].whirl != GR_WHIRL_BACKWARD)
+        if (!modes.modes[q].rigid)
           best = fmin(best, fabs(modes.modes[q].wn_rad_s - r * u.speed[j]) / (r * u.speed[j]));
       if (!(best <= 1e-8))
         fail_msg("shaft %zu critical %zu at %.9g rad/s: nearest mode %.3g off", s, j + 1, u.speed[j], best);
+      if (s == 0 && j == 0) {
+        const double rpm = u.speed[0] * 60 / (2 * GR_PI);
+        print_message("driver 1X critical 1: %.1f rpm (%s whirl)\n", rpm, gr_whirl_name(u.whirl[0]));
+        assert_true(fabs(rpm - 8658) <= 0.01 * 8658);
+      }
       gr_modes_free(&modes);
     }
     gr_ucs_free(&u);
