@@ -41,8 +41,6 @@ gears:
                                 # and the base radius is derived (59.54 mm), so base_radius is not given here.
     face_width: 20 mm           # assumed: as docs/validation.md section 1.4
     mass: 1.82 kg               # paper; inertias follow from the pitch-circle annulus (default)
-    eccentricity: 2.98 um       # assumed: the paper gives no unbalance; ISO 21940-11 balance grade G 2.5 at the
-                                # pinion's top speed 8000 rpm (837.8 rad/s): e = G / omega = 2.5 mm/s / 837.8 rad/s
   - name: wheel
     shaft: driven
     position: 150 mm            # assumed: mid-span
@@ -53,8 +51,6 @@ gears:
     pressure_angle: 20 deg      # assumed alpha_n = 20 deg; derived r_b = 74.43 mm, not the paper's 71.6 mm
     face_width: 20 mm           # assumed: as the pinion
     mass: 2.13 kg               # paper
-    eccentricity: 3.73 um       # assumed: as the pinion, G 2.5 at the wheel's top speed 6400 rpm (8000 x 40/50,
-                                # 670.2 rad/s): e = 2.5 mm/s / 670.2 rad/s
 
 bearings:
   - name: driver-left
@@ -151,8 +147,14 @@ render:
 analyses:
   modes: {count: 10, videos: [1, 2]}
   campbell: {from: 0 rpm, to: 9600 rpm, step: 100 rpm, count: 10}
-  response: {from: 0 rpm, to: 9600 rpm, step: 10 rpm}  # linear, at every gear's x and y (10 rpm: the 1X
-                                                        # peak near 8660 rpm is ~80 rpm wide at half power)
+  response:                     # linear, at every gear's x and y
+    from: 0 rpm
+    to: 9600 rpm
+    step: 10 rpm                # the 1X peak near 8660 rpm is ~80 rpm wide at half power
+    unbalance: {grade: G2.5}    # assumed: a test unbalance, because API 684 practice judges the response to a
+                                # specified unbalance, not the machine's (the paper gives none, and the time
+                                # responses keep none); ISO 21940-11 grade G 2.5, the grade for gear units:
+                                # e = G / each shaft's speed at 8000 rpm, pinion 2.98 um, wheel 3.73 um
   sweeps:
     - name: speed
       from: 2000 rpm            # paper: the bifurcation range

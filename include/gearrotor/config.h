@@ -62,6 +62,11 @@ gr_status gr_units_parse(const char *text, gr_quantity q, double *si, char *why,
  * numeric value of a study file is checked so when it is loaded. */
 bool gr_units_plausible(gr_quantity q, double si, char *why, size_t why_len);
 
+/* An ISO 21940-11 balance grade as a study or `gearrotor response --grade` writes it: a grade name
+ * ("G2.5", "G 2.5": G0.4, G1, G2.5, G6.3, G16 or G40) or a speed in mm/s ("2.5 mm/s", > 0 and at most
+ * 4000 mm/s). G in m/s (G2.5 = 2.5e-3); false and why (what is allowed) otherwise. */
+bool gr_config_balance_grade(const char *text, double *g, char *why, size_t why_len);
+
 /* Loads and validates a study file into study (which the caller later frees with gr_study_free). */
 gr_status gr_config_load(const char *path, gr_study_t *study, gr_error_t *err);
 

@@ -82,7 +82,8 @@ typedef struct {
   double from, to, step;       /* the speeds asked for, rad/s (the last speed is at or below to) */
   double range_from, range_to; /* the operating range, rad/s */
   gr_probe_t probes[GR_MAX_RESPONSE_PROBES];
-  gr_unbalance_response_t r; /* r.n_probes probes, as probes[] */
+  gr_response_unbalance_t unbalance; /* what the response applies (the test unbalance or the machine's) */
+  gr_unbalance_response_t r;         /* r.n_probes probes, as probes[] */
   /* peaks of probe p, component c: peaks[(p * n_components + c) * GR_STUDY_RESPONSE_PEAKS + k] for
    * k < n_peaks[p * n_components + c] */
   gr_af_peak_t *peaks;

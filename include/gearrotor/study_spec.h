@@ -36,6 +36,8 @@ extern "C" {
 #define GR_MAX_RESPONSE_SPEEDS 100000
 /* Probes of an unbalance response (GEAR.x ...). */
 #define GR_MAX_RESPONSE_PROBES 16
+/* Gears a test unbalance names (analyses.response.unbalance: {GEAR: E, ...}). */
+#define GR_MAX_RESPONSE_UNBALANCE 16
 
 typedef struct {
   double speed;     /* driver shaft speed, rad/s */
@@ -83,6 +85,12 @@ typedef struct {
   gr_source_t probe_src; /* the `probe:` value (line 0: not given) */
 } gr_sweep_spec_t;
 
+typedef enum {
+  GR_RESPONSE_UNBALANCE_MACHINE = 0, /* the gears' eccentricity */
+  GR_RESPONSE_UNBALANCE_GRADE,       /* a test unbalance from a balance grade */
+  GR_RESPONSE_UNBALANCE_GEARS        /* a test unbalance given per gear */
+} gr_response_unbalance_kind;
+
 typedef struct {
   bool given;
   bool modes;           /* modal table at modes_speed */
@@ -102,6 +110,17 @@ typedef struct {
   char response_probes[GR_MAX_RESPONSE_PROBES][96];
   gr_source_t response_probe_src[GR_MAX_RESPONSE_PROBES];
   gr_source_t response_src;
+  /* Its unbalance (`analyses.response.unbalance`): the machine's gear eccentricities (MACHINE, the
+   * key absent), or a test unbalance used by the response and max_unbalance_response only, never by
+   * a time response: an ISO 21940-11 balance grade (GRADE: every gear e = G / its shaft's speed at
+   * the operating range's top) or eccentricities of named gears (GEARS; the others none). */
+  gr_response_unbalance_kind response_unbalance;
+  double response_grade;        /* G, m/s (G 2.5 = 2.5e-3 m/s) */
+  char response_grade_text[32]; /* as written ("G2.5", "2.5 mm/s") */
+  size_t n_response_gears;
+  char response_gear[GR_MAX_RESPONSE_UNBALANCE][GR_NAME_MAX];
+  double response_eccentricity[GR_MAX_RESPONSE_UNBALANCE]; /* m, >= 0 */
+  gr_source_t response_unbalance_src;
   size_t n_sweeps;
   gr_sweep_spec_t sweeps[GR_MAX_SWEEPS];
   size_t n_snapshots; /* time response, spectrum, phase portrait, Poincare map, orbit at these speeds */
@@ -193,6 +212,33 @@ gr_status gr_study_build_model(const gr_study_t *study, gr_model_t *model, gr_er
  * model->reduced stays NULL. */
 gr_status gr_study_build_model_for(const gr_study_t *study, bool time_response, gr_model_t *model,
                                    gr_error_t *err);
+
+/* The unbalance the linear unbalance response of a study applies (analyses.response.unbalance,
+ * docs/forced-response.md): the model's own unbalances (the gears' eccentricity) when the study gives
+ * no test unbalance, else the test unbalance, which only the response and max_unbalance_response
+ * see (the model a time response integrates never carries it). Each unbalance is the gear's mass
+ * times its e at its unbalance_phase, turning with the gear's shaft. A grade G gives each gear
+ * e = G / (|spin ratio of its shaft| x the operating range's top driver speed). */
+typedef struct {
+  gr_response_unbalance_kind kind;
+  double grade;         /* GRADE: G, m/s */
+  double top_speed;     /* GRADE: the driver speed G is taken at (the operating range's top), rad/s */
+  size_t n_gears;       /* the study's gears */
+  double *eccentricity; /* per gear of the study, m (0: no unbalance at that gear) */
+  size_t n;             /* unbalances in u (the gears with e > 0) */
+  gr_unbalance_t *u;
+  /* For a reader: "test unbalance, ISO 21940-11 G 2.5 at 8000 rpm: pinion e = 2.98 um, wheel e =
+   * 3.73 um", "test unbalance: pinion e = 3 um", "the machine's eccentricities: pinion e = 20 um". */
+  char text[512];
+} gr_response_unbalance_t;
+
+/* The response unbalance of study on its model (built from that study). */
+gr_status gr_response_unbalance(const gr_study_t *study, const gr_model_t *model,
+                                gr_response_unbalance_t *out, gr_error_t *err);
+void gr_response_unbalance_free(gr_response_unbalance_t *u);
+/* model with its unbalances replaced by u's (a shallow copy: it shares every array with model and
+ * u, and must not be freed), the model gr_unbalance_response is given. */
+gr_model_t gr_response_unbalance_model(const gr_model_t *model, const gr_response_unbalance_t *u);
 
 #ifdef __cplusplus
 }

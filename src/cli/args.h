@@ -110,6 +110,7 @@ typedef struct {
   size_t n_probes;
   double from, to, step;
   bool have_from, have_to, have_step;
+  const char *grade; /* --grade, NULL: the study's */
 } response_args_t;
 
 typedef struct {

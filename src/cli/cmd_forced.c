@@ -61,6 +61,10 @@ static int response_parse(int argc, char **argv, response_args_t *a) {
     return gr_cli_usage_error("response", "--step must be a positive speed");
   if (a->have_step && (a->to - a->from) / a->step > 1e6)
     return gr_cli_usage_error("response", "--step gives more than 1000000 speeds: allowed at most that");
+  double g = 0;
+  char why[256];
+  if (a->grade && !gr_config_balance_grade(a->grade, &g, why, sizeof why))
+    return gr_cli_usage_error("response", "--grade '%s': %s", a->grade, why);
   return 0;
 }
 
@@ -191,6 +195,7 @@ int gr_cli_response(int argc, char **argv) {
   size_t *dofs = calloc(n_probes + 1, sizeof *dofs);
   double *curve = malloc(n * sizeof *curve);
   gr_unbalance_response_t r = {0};
+  gr_response_unbalance_t unbalance = {0};
   if (!speeds || !probes || !dofs || !curve) {
     rc = 4;
     goto done;
@@ -208,14 +213,27 @@ int gr_cli_response(int argc, char **argv) {
   }
   if (rc != 0)
     goto done;
-  if (model.n_unbalance == 0)
-    fprintf(stderr,
-            "gearrotor response: warning: the study has no unbalance (no gear with an eccentricity): the "
-            "response is zero; add one with --set gears.%s.eccentricity=20um\n",
-            study.system.n_gears ? study.system.gears[0].name : "GEAR");
+  if (a.grade) { /* checked by response_parse */
+    char why[256];
+    study.analyses.response_unbalance = GR_RESPONSE_UNBALANCE_GRADE;
+    gr_config_balance_grade(a.grade, &study.analyses.response_grade, why, sizeof why);
+  }
   gr_error_t err;
   gr_error_init(&err);
-  gr_status st = gr_unbalance_response(&model, speeds, n, dofs, n_probes, &r, &err);
+  gr_status st = gr_response_unbalance(&study, &model, &unbalance, &err);
+  if (st != GR_OK) {
+    gr_cli_report(&err);
+    rc = gr_status_exit_code(st);
+    goto done;
+  }
+  if (unbalance.n == 0)
+    fprintf(stderr,
+            "gearrotor response: warning: the study has no unbalance (no gear with an eccentricity, no "
+            "analyses.response.unbalance): the response is zero; give a test unbalance with --grade G2.5 "
+            "or an eccentricity with --set gears.%s.eccentricity=20um\n",
+            study.system.n_gears ? study.system.gears[0].name : "GEAR");
+  const gr_model_t forced = gr_response_unbalance_model(&model, &unbalance);
+  st = gr_unbalance_response(&forced, speeds, n, dofs, n_probes, &r, &err);
   if (st != GR_OK) {
     gr_cli_report(&err);
     rc = gr_status_exit_code(st);
@@ -243,9 +261,11 @@ int gr_cli_response(int argc, char **argv) {
       json_array_append_new(comps, o);
     }
     json_object_set_new(root, "components", comps);
+    json_object_set_new(root, "unbalance", json_string(unbalance.text));
   } else {
     printf("Unbalance response of '%s', %.6g to %.6g rpm, %zu speeds (%zu DOF; linear model)\n",
            study.system.name, a.from * GR_RPM_PER_RAD_S, speeds[n - 1] * GR_RPM_PER_RAD_S, n, model.n_dof);
+    printf("  unbalance: %s\n", unbalance.text);
     for (size_t c = 0; c < r.n_components; ++c)
       printf("  component %zu: the unbalance of shaft '%s', at %.6g x the driver speed\n", c + 1,
              shaft_name(&study, r.component_shaft[c]), fabs(r.component_ratio[c]));
@@ -337,6 +357,7 @@ int gr_cli_response(int argc, char **argv) {
   }
 done:
   gr_unbalance_response_free(&r);
+  gr_response_unbalance_free(&unbalance);
   free(speeds);
   free(probes);
   free(dofs);

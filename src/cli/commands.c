@@ -509,9 +509,10 @@ const gr_cli_spec_t gr_cli_sweep_spec = {
     .binds = sweep_binds,
     .n_binds = sizeof sweep_binds / sizeof sweep_binds[0]};
 
-static const gr_opt_id response_options[] = {GR_OPT_SPEED_FROM,     GR_OPT_SPEED_TO,   GR_OPT_RESPONSE_STEP,
-                                             GR_OPT_RESPONSE_PROBE, GR_OPT_FORCED_CSV, GR_OPT_FORCED_FIG,
-                                             GR_OPT_JSON,           GR_OPT_SET};
+static const gr_opt_id response_options[] = {
+    GR_OPT_SPEED_FROM,     GR_OPT_SPEED_TO,       GR_OPT_RESPONSE_STEP,
+    GR_OPT_RESPONSE_PROBE, GR_OPT_RESPONSE_GRADE, GR_OPT_FORCED_CSV,
+    GR_OPT_FORCED_FIG,     GR_OPT_JSON,           GR_OPT_SET};
 
 static const gr_cli_bind_t response_binds[] = {
     GR_BIND_DOUBLE_GIVEN(response_args_t, GR_OPT_SPEED_FROM, from, have_from),
@@ -519,19 +520,25 @@ static const gr_cli_bind_t response_binds[] = {
     GR_BIND_DOUBLE_GIVEN(response_args_t, GR_OPT_RESPONSE_STEP, step, have_step),
     GR_BIND_TEXT(response_args_t, GR_OPT_FORCED_CSV, csv),
     GR_BIND_TEXT(response_args_t, GR_OPT_FORCED_FIG, fig),
+    GR_BIND_TEXT(response_args_t, GR_OPT_RESPONSE_GRADE, grade),
 };
 
 const gr_cli_spec_t gr_cli_response_spec = {
     .name = "response",
     .usage =
-        "Usage: gearrotor response FILE --to RPM [--from RPM] [--step RPM] [--probe DOF ...]\n"
+        "Usage: gearrotor response FILE --to RPM [--from RPM] [--step RPM] [--probe DOF ...] [--grade G]\n"
         "                          [--csv OUT.csv] [--fig BASE] [--json] [--set KEY=VALUE ...]\n"
         "\n"
         "Unbalance response of the linear model over a range of driver speeds: the steady-state solution of\n"
         "(K + i w (C + W G) - w^2 M) X = F at every speed W, with the model linearised as 'gearrotor modes'\n"
         "linearises it (mean mesh stiffness, bearings in contact; backlash and clearance do not enter).\n"
-        "The unbalance is the study's: every gear with an eccentricity e forces m e w^2, rotating with its\n"
-        "shaft at that shaft's speed w. The two shafts of a gear pair turn at different speeds, so each\n"
+        "The unbalance is a test unbalance (API 684 practice) when --grade G or the study's\n"
+        "analyses.response.unbalance gives one (--grade replaces the study's): with a grade, each gear\n"
+        "gets e = G / its shaft's speed at the top of the operating range (ISO 21940-11); it enters this\n"
+        "response only, never a time response. Otherwise it is the machine's own: the gears'\n"
+        "eccentricity (as --set gears.GEAR.eccentricity=... changes it). Every gear with an e forces\n"
+        "m e w^2, rotating with its shaft at that shaft's speed w. The two shafts of a gear pair turn at "
+        "different speeds, so each\n"
         "shaft's unbalance is a component of its own frequency; the components are solved separately and\n"
         "superposed. Per probe and component: amplitude (m, 0-peak; rad for a tilt), phase (deg, in\n"
         "x(t) = A cos(w t + phase): a response lagging the force has a negative phase), the orbit ellipse's\n"
@@ -540,7 +547,8 @@ const gr_cli_spec_t gr_cli_response_spec = {
         "Per component, every peak of the amplitude curve with its amplification factor by the half-power\n"
         "method of API 684: AF = N_c / (N2 - N1), N1 and N2 where the amplitude is peak / sqrt(2); a peak\n"
         "whose curve does not fall that far on both sides inside the range is reported without an AF.\n"
-        "A study without eccentricity has nothing to respond to: add one with --set (example below).\n"
+        "A study without either has nothing to respond to: give --grade G2.5, or an eccentricity with\n"
+        "--set (example below).\n"
         "--to is required; --from defaults to 0 rpm.\n"
         "Details and formulas: docs/forced-response.md.\n"
         "\n",
@@ -558,7 +566,8 @@ const gr_cli_spec_t gr_cli_response_spec = {
                "\n"
                "Example: gearrotor response examples/seed-baseline.yaml --from 0 --to 10000 --step 10 \\\n"
                "    --set gears.pinion.eccentricity=20um --set gears.wheel.eccentricity=20um \\\n"
-               "    --probe pinion.x --probe wheel.x\n",
+               "    --probe pinion.x --probe wheel.x\n"
+               "         gearrotor response examples/quick-review.yaml --to 9600 --step 10 --grade G2.5\n",
     .min_files = 1,
     .max_files = 1,
     .binds = response_binds,

@@ -227,6 +227,11 @@ static const gr_cli_option_t table[] = {
      "speed step; the half-power speeds are interpolated linearly between steps, so a step of a tenth of the "
      "half-power band (N_c / AF) or finer gives the AF to about 1 %",
      "1000 speeds over the range", 0, 0, false},
+    {GR_OPT_RESPONSE_GRADE, "--grade", NULL, 0, GR_ARG_TEXT, "G",
+     "a test unbalance of ISO 21940-11 balance grade G (G0.4, G1, G2.5, G6.3, G16, G40, or a speed such as "
+     "'2.5 mm/s'): each gear e = G / its shaft's speed at the top of the study's operating range; it "
+     "replaces the study's analyses.response.unbalance and the gears' eccentricity",
+     "the study's analyses.response.unbalance, else the gears' eccentricity", 0, 0, false},
     {GR_OPT_FORCED_CSV, "--csv", NULL, 0, GR_ARG_PATH, "OUT.csv",
      "write the curves as CSV, one row per speed (response) or frequency (frf); the header names every "
      "column "

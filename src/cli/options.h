@@ -105,6 +105,7 @@ typedef enum {
   /* response, frf */
   GR_OPT_RESPONSE_PROBE,
   GR_OPT_RESPONSE_STEP,
+  GR_OPT_RESPONSE_GRADE,
   GR_OPT_FORCED_CSV,
   GR_OPT_FRF_IN,
   GR_OPT_FRF_OUT,

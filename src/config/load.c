@@ -8,6 +8,7 @@
  * a shaft whose length is bad, meshes of gears whose geometry is bad) are skipped. */
 #include "schema.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
@@ -323,7 +324,10 @@ static const gr__keydef response_keys[] = {
     POSITIVE("to", GR_Q_ANGULAR_SPEED, 0, AT(gr_analyses_t, response_to)),
     POSITIVE("step", GR_Q_ANGULAR_SPEED, 0, AT(gr_analyses_t, response_step)),
     KIND("probes", GR__K_LIST, 0),
+    KIND("unbalance", GR__K_MAP, 0), /* {grade: G2.5} or {GEAR: E, ...} (parse_response_unbalance) */
 };
+static const gr__keydef test_eccentricity_item =
+    NUM("unbalance", GR_Q_LENGTH, GR__LO_GE, 0.0, 0.0, "must be >= 0: an eccentricity (e.g. 3 um)", BY_CODE);
 /* from, to and step are kept as written: a speed sweep converts them, another key's schema does at
  * each point (parse_sweep_spec). */
 static const gr__keydef sweep_keys[] = {
@@ -1534,6 +1538,146 @@ static bool response_probe_ok(const gr_system_t *sys, const char *name) {
   return false;
 }
 
+/* ISO 21940-11 balance grades G (mm/s) a test unbalance may name. */
+static const double balance_grades[] = {0.4, 1, 2.5, 6.3, 16, 40};
+#define BALANCE_GRADES_ALLOWED                                                                               \
+  "G0.4, G1, G2.5, G6.3, G16 or G40 (ISO 21940-11), or a speed in mm/s (e.g. 2.5 mm/s)"
+
+bool gr_config_balance_grade(const char *text, double *g, char *why, size_t why_len) {
+  const char *t = text;
+  while (isspace((unsigned char)*t))
+    ++t;
+  if (*t == 'G' || *t == 'g') {
+    char *end = NULL;
+    const double v = strtod(t + 1, &end);
+    while (end && isspace((unsigned char)*end))
+      ++end;
+    if (end == t + 1 || !end || *end) {
+      snprintf(why, why_len, "not a balance grade: allowed %s", BALANCE_GRADES_ALLOWED);
+      return false;
+    }
+    for (size_t k = 0; k < N_OF(balance_grades); ++k)
+      if (fabs(v - balance_grades[k]) < 1e-9 * balance_grades[k]) {
+        *g = v * 1e-3;
+        return true;
+      }
+    snprintf(why, why_len, "not one of the balance grades: allowed %s", BALANCE_GRADES_ALLOWED);
+    return false;
+  }
+  char *end = NULL;
+  const double v = strtod(t, &end);
+  while (end && isspace((unsigned char)*end))
+    ++end;
+  if (end == t || !end || strcmp(end, "mm/s") != 0) {
+    snprintf(why, why_len, "not a balance grade: allowed %s", BALANCE_GRADES_ALLOWED);
+    return false;
+  }
+  if (!(v > 0) || !(v <= 4000)) {
+    snprintf(why, why_len, "a balance grade must be > 0 and <= 4000 mm/s (G4000): allowed %s",
+             BALANCE_GRADES_ALLOWED);
+    return false;
+  }
+  *g = v * 1e-3;
+  return true;
+}
+
+/* analyses.response.unbalance: {grade: G} or {GEAR: E, ...} (docs/study-format.md). */
+static void parse_response_unbalance(loader_t *L, const gr__ynode *node, const char *path, gr_analyses_t *a) {
+  const gr_system_t *sys = L->sys;
+  char kpath[GR__PATH_LEN], buf[256], why[256], gears[192];
+  if (!node)
+    return;
+  if (node->kind != GR__Y_MAP) {
+    gr__report(&L->c, node, path, gr__show(node, buf, sizeof buf),
+               "expected a mapping: allowed {grade: G2.5} (ISO 21940-11) or eccentricities of gears, e.g. "
+               "{%s: 3 um}",
+               sys->n_gears ? sys->gears[0].name : "pinion");
+    return;
+  }
+  set_src(L, &a->response_unbalance_src, node);
+  if (node->n_kids == 0) {
+    gr__report(&L->c, node, path, "{}",
+               "empty: allowed {grade: G2.5} (ISO 21940-11) or eccentricities of gears, e.g. {%s: 3 um}",
+               sys->n_gears ? sys->gears[0].name : "pinion");
+    return;
+  }
+  size_t used = 0;
+  gears[0] = '\0';
+  for (size_t g = 0; g < sys->n_gears && used + 1 < sizeof gears; ++g)
+    used += (size_t)snprintf(gears + used, sizeof gears - used, "%s%s", g ? ", " : "", sys->gears[g].name);
+  const gr__ynode *grade = NULL;
+  for (size_t i = 0; i + 1 < node->n_kids; i += 2)
+    if (node->kids[i]->kind == GR__Y_SCALAR && !strcmp(node->kids[i]->text, "grade"))
+      grade = node->kids[i + 1];
+  if (grade) {
+    gr__path_key(kpath, path, "grade");
+    if (node->n_kids > 2) {
+      gr__report(&L->c, node, path, gr__show(node, buf, sizeof buf),
+                 "grade and per-gear eccentricities exclude each other: allowed {grade: G2.5} or "
+                 "{GEAR: ECCENTRICITY, ...}");
+      return;
+    }
+    if (grade->kind != GR__Y_SCALAR || gr__ynode_is_null(grade) ||
+        !gr_config_balance_grade(grade->text, &a->response_grade, why, sizeof why)) {
+      if (grade->kind != GR__Y_SCALAR || gr__ynode_is_null(grade))
+        snprintf(why, sizeof why, "not a balance grade: allowed %s", BALANCE_GRADES_ALLOWED);
+      gr__report(&L->c, grade, kpath, gr__show(grade, buf, sizeof buf), "%s", why);
+      return;
+    }
+    snprintf(a->response_grade_text, sizeof a->response_grade_text, "%s", grade->text);
+    a->response_unbalance = GR_RESPONSE_UNBALANCE_GRADE;
+    return;
+  }
+  bool ok = true, any = false;
+  for (size_t i = 0; i + 1 < node->n_kids; i += 2) {
+    const gr__ynode *k = node->kids[i], *v = node->kids[i + 1];
+    if (k->kind != GR__Y_SCALAR) {
+      gr__report(&L->c, k, path, gr__show(k, buf, sizeof buf), "a key must be a gear's name");
+      ok = false;
+      continue;
+    }
+    gr__path_key(kpath, path, k->text);
+    bool dup = false;
+    for (size_t j = 0; j < a->n_response_gears; ++j)
+      dup = dup || !strcmp(a->response_gear[j], k->text);
+    if (dup) {
+      gr__report(&L->c, k, kpath, k->text, "given twice");
+      ok = false;
+      continue;
+    }
+    size_t g = 0;
+    while (g < sys->n_gears && strcmp(sys->gears[g].name, k->text))
+      ++g;
+    if (g == sys->n_gears) {
+      gr__report(&L->c, k, kpath, k->text, "not a gear of the study: allowed grade or a gear (%s)", gears);
+      ok = false;
+      continue;
+    }
+    if (a->n_response_gears >= GR_MAX_RESPONSE_UNBALANCE) {
+      gr__report(&L->c, k, kpath, k->text, "at most %d gears", GR_MAX_RESPONSE_UNBALANCE);
+      ok = false;
+      continue;
+    }
+    double e = 0;
+    if (gr__scalar_num(&L->c, v, kpath, &test_eccentricity_item, &e) != GR__GOT_OK) {
+      ok = false;
+      continue;
+    }
+    any = any || e > 0;
+    snprintf(a->response_gear[a->n_response_gears], sizeof a->response_gear[0], "%s", k->text);
+    a->response_eccentricity[a->n_response_gears++] = e;
+  }
+  if (ok && !any) {
+    gr__report(&L->c, node, path, gr__show(node, buf, sizeof buf),
+               "every eccentricity is 0: a test unbalance needs one > 0 (e.g. %s: 3 um) or a grade "
+               "({grade: G2.5})",
+               sys->n_gears ? sys->gears[0].name : "pinion");
+    ok = false;
+  }
+  if (ok)
+    a->response_unbalance = GR_RESPONSE_UNBALANCE_GEARS;
+}
+
 static void parse_response_section(loader_t *L, const gr__ynode *node, const char *path, gr_analyses_t *a) {
   gr__map m;
   set_src(L, &a->response_src, node);
@@ -1586,14 +1730,21 @@ static void parse_response_section(loader_t *L, const gr__ynode *node, const cha
     snprintf(a->response_probes[a->n_response_probes], sizeof a->response_probes[0], "%s", p->text);
     set_src(L, &a->response_probe_src[a->n_response_probes++], p);
   }
+  const gr__ynode *unbalance = gr__map_value(&m, "unbalance");
+  if (unbalance) {
+    gr__path_key(kpath, path, "unbalance");
+    parse_response_unbalance(L, unbalance, kpath, a);
+    return;
+  }
   /* Without an unbalance the response is zero everywhere: a study asking for it has forgotten one. */
   bool unbalanced = false;
   for (size_t g = 0; g < sys->n_gears; ++g)
     unbalanced = unbalanced || sys->gears[g].eccentricity > 0;
   if (!unbalanced && sys->n_gears)
     gr__report(&L->c, node, path, NULL,
-               "the unbalance response needs an unbalance, and no gear has one: set gears.%s.eccentricity "
-               "(e.g. 20 um; ISO 21940-11 grade G 2.5 gives e = 2.5 mm/s / omega at the top speed)",
+               "the unbalance response needs an unbalance, and no gear has one: give the analysis a test "
+               "unbalance, analyses.response.unbalance: {grade: G2.5} (ISO 21940-11; the time responses "
+               "keep none), or set gears.%s.eccentricity (e.g. 20 um; it also enters every time response)",
                sys->gears[0].name);
 }
 

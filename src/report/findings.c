@@ -446,6 +446,8 @@ static void response_findings(const json_t *summary, json_t *out) {
         num(sharp, "af"), str(sharp, "probe"), str(sharp, "shaft"));
   else
     put(&l, "; no peak with a determined AF in the range");
+  if (json_is_string(json_object_get(r, "unbalance_text")))
+    put(&l, "; unbalance: %s", str(r, "unbalance_text"));
   put(&l, ". Backlash and bearing clearance are not in this model.");
   json_array_append_new(out, json_string(l.text));
 }

@@ -382,12 +382,39 @@ static json_t *response_json(const ctx_t *x, const gr_study_case_t *c) {
   json_object_set_new(o, "range_from_rpm", json_real(u->range_from * GR_RPM_PER_RAD_S));
   json_object_set_new(o, "range_to_rpm", json_real(u->range_to * GR_RPM_PER_RAD_S));
   json_object_set_new(o, "linear_note", json_string(RESPONSE_LINEAR_NOTE));
-  for (size_t g = 0; g < sys->n_gears; ++g)
-    if (sys->gears[g].eccentricity > 0)
+  /* The unbalance applied: the test unbalance of analyses.response.unbalance, or the machine's. */
+  const gr_response_unbalance_t *ub = &u->unbalance;
+  for (size_t g = 0; g < sys->n_gears && g < ub->n_gears; ++g)
+    if (ub->eccentricity[g] > 0)
       json_array_append_new(unb, json_pack("{s:s, s:s, s:f, s:f}", "gear", sys->gears[g].name, "shaft",
                                            shaft_of(sys, sys->gears[g].shaft), "eccentricity_um",
-                                           1e6 * sys->gears[g].eccentricity, "mass_kg", sys->gears[g].mass));
+                                           1e6 * ub->eccentricity[g], "mass_kg", sys->gears[g].mass));
   json_object_set_new(o, "unbalance", unb);
+  static const char *const sources[] = {[GR_RESPONSE_UNBALANCE_MACHINE] = "machine",
+                                        [GR_RESPONSE_UNBALANCE_GRADE] = "test_grade",
+                                        [GR_RESPONSE_UNBALANCE_GEARS] = "test_gears"};
+  json_object_set_new(o, "unbalance_source", json_string(sources[ub->kind]));
+  json_object_set_new(o, "unbalance_text", json_string(ub->text));
+  const bool grade = ub->kind == GR_RESPONSE_UNBALANCE_GRADE;
+  json_object_set_new(o, "unbalance_grade_mm_s", grade ? json_real(ub->grade * 1e3) : json_null());
+  json_object_set_new(o, "unbalance_grade_speed_rpm",
+                      grade ? json_real(ub->top_speed * GR_RPM_PER_RAD_S) : json_null());
+  char note[600];
+  if (ub->kind == GR_RESPONSE_UNBALANCE_MACHINE)
+    snprintf(note, sizeof note,
+             "the unbalance of its gears, their eccentricity (the same unbalance the time responses carry)");
+  else if (grade)
+    snprintf(note, sizeof note,
+             "a test unbalance (API 684 practice), ISO 21940-11 balance grade G %.3g: each gear e = G / its "
+             "shaft's speed at the operating range's top, %.0f rpm of the driver. Only this response and "
+             "max_unbalance_response apply it; the time responses carry the machine's own unbalance%s",
+             ub->grade * 1e3, ub->top_speed * GR_RPM_PER_RAD_S, c->model.n_unbalance ? "" : " (none here)");
+  else
+    snprintf(note, sizeof note,
+             "a test unbalance given per gear (analyses.response.unbalance). Only this response and its "
+             "criterion apply it; the time responses carry the machine's own unbalance%s",
+             c->model.n_unbalance ? "" : " (none here)");
+  json_object_set_new(o, "unbalance_note", json_string(note));
   for (size_t k = 0; k < nc; ++k)
     json_array_append_new(comps, json_pack("{s:s, s:f}", "shaft", shaft_of(sys, r->component_shaft[k]),
                                            "spin_ratio", r->component_ratio[k]));

@@ -234,20 +234,27 @@ static gr_status case_response(runner_t *r, gr_study_case_t *c, gr_error_t *err)
   }
   if (st != GR_OK)
     return st;
-  if (c->model.n_unbalance == 0)
+  /* The test unbalance, or the machine's: the model the sweeps integrate keeps its own. */
+  st = gr_response_unbalance(&c->study, &c->model, &u->unbalance, err);
+  if (st != GR_OK)
+    return st;
+  if (u->unbalance.n == 0)
     return gr_error_add(
         err, GR_E_INPUT,
-        "%s:%d:%d: error: analyses.response: %s has no unbalance (no gear with an eccentricity): "
-        "set gears.%s.eccentricity",
+        "%s:%d:%d: error: analyses.response: %s has no unbalance (%s): give analyses.response.unbalance "
+        "(e.g. {grade: G2.5}) or set gears.%s.eccentricity",
         a->response_src.file, a->response_src.line, a->response_src.column, c->name,
+        a->response_unbalance == GR_RESPONSE_UNBALANCE_MACHINE ? "no gear with an eccentricity"
+                                                               : "its test unbalance is zero at every gear",
         sys->n_gears ? sys->gears[0].name : "GEAR");
+  const gr_model_t forced = gr_response_unbalance_model(&c->model, &u->unbalance);
   double *speeds = gr_calloc(n, sizeof *speeds, err);
   if (!speeds)
     return GR_E_NOMEM;
   for (size_t s = 0; s < n; ++s)
     speeds[s] = u->from + u->step * (double)s;
-  say(r, "unbalance response of %s: %zu speeds, %zu probes", c->name, n, np);
-  st = gr_unbalance_response(&c->model, speeds, n, dofs, np, &u->r, err);
+  say(r, "unbalance response of %s: %zu speeds, %zu probes; %s", c->name, n, np, u->unbalance.text);
+  st = gr_unbalance_response(&forced, speeds, n, dofs, np, &u->r, err);
   free(speeds);
   if (st != GR_OK)
     return st;
@@ -862,6 +869,7 @@ static void case_free(gr_study_case_t *c) {
     gr_campbell_free(&c->modal.campbell);
   free(c->modal.separation);
   gr_unbalance_response_free(&c->response.r);
+  gr_response_unbalance_free(&c->response.unbalance);
   free(c->response.peaks);
   free(c->response.n_peaks);
   free(c->response.max_index);

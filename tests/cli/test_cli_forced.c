@@ -127,6 +127,60 @@ static void test_frf_json(void **state) {
   }
 }
 
+/* --grade: a test unbalance e = G / each shaft's top speed, the same as the study's
+ * analyses.response.unbalance {grade: G2.5} (examples/quick-review.yaml) and as those eccentricities
+ * set on the gears; G6.3 scales it by 6.3 / 2.5. */
+#define QUICK "'" GR_SOURCE_DIR "/examples/quick-review.yaml' --from 0 --to 9600 --step 100 --json"
+static double peak_at(const json_t *root, size_t probe, size_t speed) {
+  return json_real_value(
+      json_array_get(json_object_get(json_array_get(json_object_get(root, "probes"), probe), "peak"), speed));
+}
+static void test_response_grade(void **state) {
+  (void)state;
+  run_t a = run("response " QUICK), b = run("response " QUICK " --grade G2.5"),
+        c = run("response " QUICK " --grade G6.3");
+  /* e = 2.5 mm/s / (8000 rpm) and 2.5 mm/s / (6400 rpm) as the machine's, without the test unbalance */
+  run_t d = run("response " QUICK " --set 'analyses.response={to: 9600 rpm}'"
+                " --set gears.pinion.eccentricity=2.9841551829730379um"
+                " --set gears.wheel.eccentricity=3.7301939787162972um");
+  assert_int_equal(a.status, 0);
+  assert_int_equal(b.status, 0);
+  assert_int_equal(c.status, 0);
+  assert_int_equal(d.status, 0);
+  json_t *ja = parse(&a), *jb = parse(&b), *jc = parse(&c), *jd = parse(&d);
+  assert_string_equal(
+      json_string_value(json_object_get(ja, "unbalance")),
+      "test unbalance, ISO 21940-11 G 2.5 at 8000 rpm: pinion e = 2.98 um, wheel e = 3.73 um");
+  assert_string_equal(json_string_value(json_object_get(jc, "unbalance")),
+                      "test unbalance, ISO 21940-11 G 6.3 at 8000 rpm: pinion e = 7.52 um, wheel e = 9.4 um");
+  assert_non_null(
+      strstr(json_string_value(json_object_get(jd, "unbalance")), "the machine's eccentricities"));
+  for (size_t p = 0; p < 2; ++p)
+    for (size_t s = 1; s < 97; ++s) {
+      const double v = peak_at(ja, p, s);
+      assert_true(v > 0);
+      assert_true(fabs(peak_at(jb, p, s) - v) <= 1e-12 * v);
+      /* the JSON holds 10 digits */
+      assert_true(fabs(peak_at(jc, p, s) - v * 6.3 / 2.5) <= 2e-9 * v);
+      assert_true(fabs(peak_at(jd, p, s) - v) <= 2e-9 * v);
+    }
+  json_decref(ja);
+  json_decref(jb);
+  json_decref(jc);
+  json_decref(jd);
+  free(a.out);
+  free(b.out);
+  free(c.out);
+  free(d.out);
+  run_t bad = run("response " QUICK " --grade G3");
+  assert_int_equal(bad.status, 2);
+  free(bad.out);
+  run_t h = run("response --help");
+  assert_non_null(strstr(h.out, "--grade"));
+  assert_non_null(strstr(h.out, "test unbalance"));
+  free(h.out);
+}
+
 static void test_bad_options(void **state) {
   (void)state;
   const char *bad[] = {
@@ -161,6 +215,7 @@ static void test_bad_options(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_response_json),
+      cmocka_unit_test(test_response_grade),
       cmocka_unit_test(test_frf_json),
       cmocka_unit_test(test_bad_options),
   };

@@ -155,6 +155,13 @@ static void check_response(const json_t *s, const char *csv_path) {
   assert_close(real_at(r, "to_rpm"), 9600, 1e-12);
   assert_string_equal(json_string_value(json_object_get(r, "data")), "data/response.csv");
   assert_non_null(strstr(json_string_value(json_object_get(r, "linear_note")), "backlash"));
+  /* a test unbalance on the pinion only (the time responses carry none) */
+  assert_string_equal(json_string_value(json_object_get(r, "unbalance_source")), "test_gears");
+  assert_string_equal(json_string_value(json_object_get(r, "unbalance_text")),
+                      "test unbalance: pinion e = 20 um");
+  assert_true(json_is_null(json_object_get(r, "unbalance_grade_mm_s")));
+  assert_int_equal(json_array_size(json_object_get(r, "unbalance")), 1);
+  assert_close(real_at(json_array_get(json_object_get(r, "unbalance"), 0), "eccentricity_um"), 20, 1e-12);
   static char out[1 << 22];
   const int rc = run("response '" GR_SOURCE_DIR "/tests/data/report-smoke.yaml' --from 0 --to 9600 --step 40 "
                      "--probe pinion.x --probe pinion.y --probe wheel.x --json",

@@ -162,6 +162,81 @@ static void response_section_and_criterion_load(void **state) {
   assert_non_null(strstr(err.text, "set gears.pinion.eccentricity"));
 }
 
+/* analyses.response.unbalance: a test unbalance by grade or per gear, needing no eccentricity of the
+ * machine; its errors name the key, the value and what is allowed. */
+static void response_test_unbalance_loads(void **state) {
+  (void)state;
+  gr_study_t study;
+  gr_error_t err;
+  gr_status st = load_with("analyses:\n  response: {unbalance: {grade: G2.5}}\n", &study, &err);
+  if (st != GR_OK)
+    fail_msg("%s", err.text);
+  assert_int_equal(study.analyses.response_unbalance, GR_RESPONSE_UNBALANCE_GRADE);
+  assert_true(fabs(study.analyses.response_grade - 2.5e-3) < 1e-15);
+  assert_string_equal(study.analyses.response_grade_text, "G2.5");
+  assert_true(study.analyses.response_unbalance_src.line > 0);
+  for (size_t g = 0; g < study.system.n_gears; ++g)
+    assert_true(study.system.gears[g].eccentricity == 0); /* the machine keeps none */
+  gr_study_free(&study);
+  st = load_with("analyses:\n  response: {unbalance: {grade: G 6.3}}\n", &study, &err);
+  if (st != GR_OK)
+    fail_msg("%s", err.text);
+  assert_true(fabs(study.analyses.response_grade - 6.3e-3) < 1e-15);
+  gr_study_free(&study);
+  st = load_with("analyses:\n  response: {unbalance: {grade: 4 mm/s}}\n", &study, &err);
+  if (st != GR_OK)
+    fail_msg("%s", err.text);
+  assert_true(fabs(study.analyses.response_grade - 4e-3) < 1e-15);
+  gr_study_free(&study);
+  st = load_with("analyses:\n  response:\n    unbalance: {pinion: 3 um, wheel: 4 um}\n", &study, &err);
+  if (st != GR_OK)
+    fail_msg("%s", err.text);
+  const gr_analyses_t *a = &study.analyses;
+  assert_int_equal(a->response_unbalance, GR_RESPONSE_UNBALANCE_GEARS);
+  assert_int_equal(a->n_response_gears, 2);
+  assert_string_equal(a->response_gear[0], "pinion");
+  assert_string_equal(a->response_gear[1], "wheel");
+  assert_true(fabs(a->response_eccentricity[0] - 3e-6) < 1e-18 &&
+              fabs(a->response_eccentricity[1] - 4e-6) < 1e-18);
+  gr_study_free(&study);
+  /* a test unbalance on one gear only; the machine's own stays as it is */
+  st = load_unbalanced("analyses:\n  response: {unbalance: {wheel: 1 um}}\n", &study, &err);
+  if (st != GR_OK)
+    fail_msg("%s", err.text);
+  assert_int_equal(study.analyses.n_response_gears, 1);
+  assert_true(fabs(study.system.gears[0].eccentricity - 20e-6) < 1e-18);
+  gr_study_free(&study);
+  struct {
+    const char *extra, *expect;
+  } cases[] = {
+      {"analyses:\n  response: {unbalance: {grade: G3}}\n",
+       "analyses.response.unbalance.grade: G3: not one of the balance grades: allowed G0.4, G1, G2.5"},
+      {"analyses:\n  response: {unbalance: {grade: 2.5}}\n",
+       "analyses.response.unbalance.grade: 2.5: not a balance grade: allowed"},
+      {"analyses:\n  response: {unbalance: {grade: -1 mm/s}}\n", "must be > 0 and <= 4000 mm/s"},
+      {"analyses:\n  response: {unbalance: {grade: G2.5, pinion: 3 um}}\n", "exclude each other"},
+      {"analyses:\n  response: {unbalance: {pinon: 3 um}}\n",
+       "analyses.response.unbalance.pinon: pinon: not a gear of the study: allowed grade or a gear (pinion, "
+       "wheel)"},
+      {"analyses:\n  response: {unbalance: {pinion: -3 um}}\n",
+       "analyses.response.unbalance.pinion: -3 um: must be >= 0"},
+      {"analyses:\n  response: {unbalance: {pinion: 3 rpm}}\n", "analyses.response.unbalance.pinion: 3 rpm"},
+      {"analyses:\n  response: {unbalance: {pinion: 0 um}}\n", "every eccentricity is 0"},
+      {"analyses:\n  response: {unbalance: {}}\n", "analyses.response.unbalance: {}: empty"},
+      {"analyses:\n  response: {unbalance: G2.5}\n", "analyses.response.unbalance"},
+  };
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+    st = load_with(cases[i].extra, &study, &err);
+    if (st != GR_E_INPUT || !strstr(err.text, cases[i].expect))
+      fail_msg("case %zu: status %d, wanted '%s' in:\n%s", i, st, cases[i].expect, err.text);
+    assert_non_null(strstr(err.text, "study.yaml:"));
+  }
+  /* Without eccentricity or test unbalance: the error suggests both. */
+  st = load_with("analyses:\n  response: {}\n", &study, &err);
+  assert_int_equal(st, GR_E_INPUT);
+  assert_non_null(strstr(err.text, "analyses.response.unbalance: {grade: G2.5}"));
+}
+
 static void bad_sections_are_reported_with_their_key(void **state) {
   (void)state;
   struct {
@@ -231,6 +306,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(analyses_variants_and_criteria_load),
       cmocka_unit_test(response_section_and_criterion_load),
+      cmocka_unit_test(response_test_unbalance_loads),
       cmocka_unit_test(bad_sections_are_reported_with_their_key),
       cmocka_unit_test(variants_are_checked_with_their_changes),
   };

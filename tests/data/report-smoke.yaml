@@ -41,7 +41,6 @@ gears:
                                 # and the base radius is derived (59.54 mm), so base_radius is not given here.
     face_width: 20 mm           # assumed: as docs/validation.md section 1.4
     mass: 1.82 kg               # paper; inertias follow from the pitch-circle annulus (default)
-    eccentricity: 20 um         # assumed: an unbalance for the unbalance response and its criterion
   - name: wheel
     shaft: driven
     position: 150 mm            # assumed: mid-span
@@ -148,7 +147,8 @@ render: {size: [320, 180], frames: 8, fps: 8}
 analyses:
   modes: {count: 6, videos: [1]}
   campbell: {from: 0 rpm, to: 9000 rpm, step: 500 rpm, count: 6}
-  response: {from: 0 rpm, to: 9600 rpm, step: 40 rpm, probes: [pinion.x, pinion.y, wheel.x]}
+  response: {from: 0 rpm, to: 9600 rpm, step: 40 rpm, probes: [pinion.x, pinion.y, wheel.x],
+             unbalance: {pinion: 20 um}}  # assumed: a test unbalance for the response and its criterion
   sweeps:
     - {name: speed, from: 2500 rpm, to: 3000 rpm, step: 500 rpm, revs: 8, transient_revs: 20}
   snapshots: [3000 rpm]

@@ -147,6 +147,14 @@ render:
 analyses:
   modes: {count: 10, videos: [1, 2]}
   campbell: {from: 0 rpm, to: 9600 rpm, step: 100 rpm, count: 10}
+  response:                     # linear, at every gear's x and y
+    from: 0 rpm
+    to: 9600 rpm
+    step: 10 rpm                # the 1X peak near 8660 rpm is ~80 rpm wide at half power
+    unbalance: {grade: G2.5}    # assumed: a test unbalance, because API 684 practice judges the response to a
+                                # specified unbalance, not the machine's (the paper gives none, and the time
+                                # responses keep none); ISO 21940-11 grade G 2.5, the grade for gear units:
+                                # e = G / each shaft's speed at 8000 rpm, pinion 2.98 um, wheel 3.73 um
   sweeps:
     - name: speed
       from: 2000 rpm            # paper: the bifurcation range
