@@ -179,6 +179,21 @@ gr_status gr_campbell(const gr_model_t *model, const double *speeds, size_t n_sp
                       const gr_excitation_t *exc, size_t n_exc, gr_campbell_t *out, gr_error_t *err);
 void gr_campbell_free(gr_campbell_t *c);
 
+/* The stability of one tracked mode over a Campbell diagram's speeds. The log decrement is
+ * delta = 2 pi zeta / sqrt(1 - zeta^2) (for an underdamped mode; zeta >= 1 gives INFINITY). Its damping
+ * ratios come from gr_modal_solve, so a ratio within the eigensolver's accuracy is exactly 0 there and
+ * reads as neutral, never as unstable. */
+typedef struct {
+  double min_log_dec; /* the smallest log decrement over the speeds */
+  double min_at;      /* its driver speed, rad/s */
+  double onset;       /* the driver speed (rad/s) where the damping first falls below 0, linearly
+                       * interpolated between the speeds; the first speed when it starts below 0;
+                       * NAN when the mode stays stable (zeta >= 0) at every speed */
+} gr_track_stability_t;
+
+double gr_log_decrement(double zeta);
+void gr_campbell_stability(const gr_campbell_t *c, size_t track, gr_track_stability_t *out);
+
 /* Numbers the tracks as `modes` numbers its modes: modes->speed must be one of the diagram's speeds
  * (to 1e-9 relative); each track takes the number of the flexible mode whose frequency it has there
  * (nearest first, one to one). A track lost at that speed keeps number 0. GR_E_INPUT when the speed

@@ -182,6 +182,14 @@ int gr_cli_campbell(int argc, char **argv) {
       json_object_set_new(tr, "mode", json_integer((json_int_t)c.number[t]));
       json_object_set_new(tr, "f_hz", f);
       json_object_set_new(tr, "zeta", z);
+      gr_track_stability_t stab;
+      gr_campbell_stability(&c, t, &stab);
+      json_object_set_new(tr, "min_log_dec",
+                          isfinite(stab.min_log_dec) ? json_real(stab.min_log_dec) : json_null());
+      json_object_set_new(tr, "min_log_dec_at_rpm",
+                          isfinite(stab.min_at) ? json_real(stab.min_at * GR_RPM_PER_RAD_S) : json_null());
+      json_object_set_new(tr, "instability_onset_rpm",
+                          isnan(stab.onset) ? json_null() : json_real(stab.onset * GR_RPM_PER_RAD_S));
       json_object_set_new(tr, "whirl", w);
       json_array_append_new(tracks, tr);
     }
@@ -229,11 +237,20 @@ int gr_cli_campbell(int argc, char **argv) {
              "%.1e of the full model's by a refinement check)\n",
              c.basis_size, fmax(c.error_bound, 1e-16));
     printf("Modes numbered by frequency at %.0f rpm.\n", at * GR_RPM_PER_RAD_S);
-    printf("%5s %14s %14s  %-9s %-9s\n", "mode", "f at start Hz", "f at end Hz", "whirl", "kind");
+    printf("%5s %14s %14s  %-9s %-9s %12s %10s  %s\n", "mode", "f at start Hz", "f at end Hz", "whirl",
+           "kind", "min log dec", "at rpm", "stability");
     for (size_t t = 0; t < c.n_tracks; ++t) {
       const size_t k0 = t * c.n_speeds, k1 = k0 + c.n_speeds - 1;
-      printf("%5zu %14.3f %14.3f  %-9s %-9s\n", c.number[t], c.f_hz[k0], c.f_hz[k1],
-             gr_whirl_name(c.whirl[k1]), gr_mode_kind_name(c.kind[k1]));
+      gr_track_stability_t stab;
+      gr_campbell_stability(&c, t, &stab);
+      char onset[64] = "stable at every speed";
+      if (stab.min_log_dec == 0.0)
+        snprintf(onset, sizeof onset, "neutral: no damping at %.0f rpm", stab.min_at * GR_RPM_PER_RAD_S);
+      if (!isnan(stab.onset))
+        snprintf(onset, sizeof onset, "UNSTABLE from %.0f rpm", stab.onset * GR_RPM_PER_RAD_S);
+      printf("%5zu %14.3f %14.3f  %-9s %-9s %12.4g %10.0f  %s\n", c.number[t], c.f_hz[k0], c.f_hz[k1],
+             gr_whirl_name(c.whirl[k1]), gr_mode_kind_name(c.kind[k1]), stab.min_log_dec,
+             stab.min_at * GR_RPM_PER_RAD_S, onset);
     }
     printf("\nCritical speeds (%zu):\n%12s %10s %5s  %-22s %s\n", c.n_critical, "speed (rpm)", "f (Hz)",
            "mode", "excitation", "against the operating range");

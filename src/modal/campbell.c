@@ -67,6 +67,32 @@ void gr_campbell_free(gr_campbell_t *c) {
   memset(c, 0, sizeof *c);
 }
 
+double gr_log_decrement(double zeta) {
+  if (!(zeta < 1.0))
+    return zeta >= 1.0 ? INFINITY : NAN;
+  return 2.0 * GR_PI * zeta / sqrt(1.0 - zeta * zeta);
+}
+
+void gr_campbell_stability(const gr_campbell_t *c, size_t track, gr_track_stability_t *out) {
+  out->min_log_dec = NAN;
+  out->min_at = NAN;
+  out->onset = NAN;
+  if (!c || track >= c->n_tracks || c->n_speeds == 0)
+    return;
+  const double *z = c->zeta + track * c->n_speeds;
+  for (size_t s = 0; s < c->n_speeds; ++s) {
+    const double d = gr_log_decrement(z[s]);
+    if (!isnan(d) && !(d >= out->min_log_dec)) {
+      out->min_log_dec = d;
+      out->min_at = c->speeds[s];
+    }
+    if (isnan(out->onset) && z[s] < 0.0)
+      out->onset = s == 0 || !(z[s - 1] >= 0.0)
+                       ? c->speeds[s]
+                       : c->speeds[s - 1] + (c->speeds[s] - c->speeds[s - 1]) * z[s - 1] / (z[s - 1] - z[s]);
+  }
+}
+
 typedef struct {
   gr_critical_t *items;
   size_t count, cap;

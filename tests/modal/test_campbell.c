@@ -406,6 +406,36 @@ static void test_campbell_number_and_cover(void **state) {
   fx_free(m);
 }
 
+/* The stability of a track: the log decrement 2 pi zeta / sqrt(1 - zeta^2) (e.g. Friswell et al. 2010,
+ * section 2.3), its minimum and where, and the onset speed where zeta crosses 0, interpolated linearly
+ * between the diagram's speeds; a track that starts unstable has its onset at the first speed, a stable
+ * or neutral one (zeta 0, the eigensolver's round-off already zeroed) none. */
+static void test_campbell_stability(void **state) {
+  (void)state;
+  double speeds[4] = {0, 100, 200, 300};
+  double zeta[12] = {0.02,   0.01, 0.004, -0.002, /* crosses 0 between 200 and 300: at 200 + 100 * 4/6 */
+                     -0.001, 0.01, 0.02,  0.03,   /* unstable at the first speed */
+                     0.0,    0.0,  0.0,   0.0};   /* neutral */
+  gr_campbell_t c = {.n_speeds = 4, .speeds = speeds, .n_tracks = 3, .zeta = zeta};
+  assert_true(fabs(gr_log_decrement(0.1) - 2 * GR_PI * 0.1 / sqrt(0.99)) <= 1e-15);
+  assert_true(gr_log_decrement(0.0) == 0.0);
+  assert_true(gr_log_decrement(-0.05) < 0.0);
+  assert_true(isinf(gr_log_decrement(1.0)));
+  gr_track_stability_t t;
+  gr_campbell_stability(&c, 0, &t);
+  assert_true(fabs(t.onset - (200 + 100 * 0.004 / 0.006)) <= 1e-9);
+  assert_true(t.min_at == 300);
+  assert_true(fabs(t.min_log_dec - gr_log_decrement(-0.002)) <= 1e-15);
+  gr_campbell_stability(&c, 1, &t);
+  assert_true(t.onset == 0);
+  assert_true(t.min_at == 0);
+  gr_campbell_stability(&c, 2, &t);
+  assert_true(isnan(t.onset));
+  assert_true(t.min_log_dec == 0.0);
+  gr_campbell_stability(&c, 3, &t); /* no such track */
+  assert_true(isnan(t.onset) && isnan(t.min_log_dec));
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_campbell_disk),
@@ -415,6 +445,7 @@ int main(void) {
       cmocka_unit_test(test_campbell_errors),
       cmocka_unit_test(test_campbell_default_excitations),
       cmocka_unit_test(test_campbell_number_and_cover),
+      cmocka_unit_test(test_campbell_stability),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
