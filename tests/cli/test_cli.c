@@ -14,29 +14,7 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 
-typedef struct {
-  int status;
-  char *out;
-} run_t;
-
-/* Runs the CLI with arguments (a shell fragment), capturing stdout; stderr is discarded. */
-static run_t run(const char *args) {
-  char cmd[4096];
-  snprintf(cmd, sizeof cmd, "'%s' %s 2>/dev/null", GR_CLI_PATH, args);
-  FILE *p = popen(cmd, "r");
-  assert_non_null(p);
-  size_t cap = 1 << 16, len = 0;
-  char *buf = malloc(cap);
-  size_t got;
-  while ((got = fread(buf + len, 1, cap - len - 1, p)) > 0) {
-    len += got;
-    if (cap - len < 1024)
-      buf = realloc(buf, cap *= 2);
-  }
-  buf[len] = '\0';
-  int st = pclose(p);
-  return (run_t){.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1, .out = buf};
-}
+#include "cli_run.h"
 
 #define EXAMPLE(name) "'" GR_SOURCE_DIR "/examples/" name "'"
 
