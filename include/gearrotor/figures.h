@@ -9,6 +9,7 @@
 #include "gearrotor/model.h"
 #include "gearrotor/orbit.h"
 #include "gearrotor/simulate.h"
+#include "gearrotor/study.h"
 #include "gearrotor/study_spec.h"
 #include "gearrotor/sweep.h"
 
@@ -42,6 +43,17 @@ typedef struct gr_sweep_figure_axis {
 gr_status gr_figures_sweep(const gr_sweep_t *sw, size_t n_sweeps, const gr_sweep_figure_axis_t *axis,
                            const double *orders, const char *const *order_names, size_t n_orders,
                            const char *dir, gr_error_t *err);
+
+/* A state map (study.h, gr_study_map_t) to BASE.png|svg: the state of every point as a cell, driver rpm
+ * across and the second key up, the probe's RMS (um for a length) as labelled contours; and, when its
+ * points carry lambda1 (lambda_base not NULL), lambda1 as a colour map with its zero contour to
+ * LAMBDA_BASE.png|svg. */
+gr_status gr_figures_map(const gr_study_map_t *map, const char *base, const char *lambda_base,
+                         gr_error_t *err);
+/* Every point of a state map as one CSV row (docs/state-maps.md lists the columns). */
+gr_status gr_figures_map_csv(const gr_study_map_t *map, const char *path, gr_error_t *err);
+/* Whether some point of the map has a finite lambda1. */
+bool gr_figures_map_has_lambda(const gr_study_map_t *map);
 
 /* The ISO 6336-1 method B K_v of one mesh, drawn beside the time response's (study.h computes it). */
 typedef struct {

@@ -310,6 +310,45 @@ gr_status gr_plot_lambda(const gr_plot_sweep_t *data, const gr_plot_options_t *o
 gr_status gr_plot_rms(const gr_plot_sweep_t *data, const gr_plot_options_t *opt, const char *base,
                       gr_error_t *err);
 
+/* 11. State map: the steady state at every point of a speed x parameter grid as a coloured cell (each
+ * cell spans half-way to its neighbours; period-1, period-2 and longer periods in lighter to darker blue,
+ * quasi-periodic orange, chaotic vermillion, undetermined light grey, failed dark grey; the legend lists
+ * the kinds present), with contour lines of a value on the same grid (the probe's RMS) labelled with
+ * their levels. Grids are row-major [y][x]. */
+typedef struct {
+  const double *x, *y; /* cell centres, ascending */
+  size_t nx, ny;
+  const int *state;      /* gr_plot_state_t per point, or -1: the point failed */
+  const size_t *period;  /* N of a periodic point (NULL: every periodic point period-1) */
+  const double *contour; /* the contoured value per point (NaN: none there); NULL: no contours */
+  const double *levels;  /* contour levels; n_levels 0: up to 5 nice levels inside the value's range */
+  size_t n_levels;
+  const char *contour_unit;  /* written after each level's label, e.g. "µm" */
+  const unsigned char *flag; /* nonzero: a cross at the point (e.g. the teeth separate there); NULL: none */
+  const char *flag_label;    /* the crosses' legend entry (markup) */
+} gr_plot_state_map_t;
+gr_status gr_plot_state_map(const gr_plot_state_map_t *data, const gr_plot_options_t *opt, const char *base,
+                            gr_error_t *err);
+
+/* 12. Value map: a value at every grid point as a viridis cell with its colour key, and its zero contour
+ * drawn heavy (lambda1 = 0 divides regular from chaotic motion). NaN cells are left white. */
+typedef struct {
+  const double *x, *y;
+  size_t nx, ny;
+  const double *value;
+  const char *value_label; /* the colour key's label (markup) */
+  const char *zero_label;  /* legend entry of the zero contour (markup); NULL: no zero contour */
+} gr_plot_value_map_t;
+gr_status gr_plot_value_map(const gr_plot_value_map_t *data, const gr_plot_options_t *opt, const char *base,
+                            gr_error_t *err);
+
+/* Contour segments of a grid (row-major [y][x], cell centres x and y ascending) at `level` by marching
+ * squares (linear interpolation on cell edges, saddles split by the mean of the four corners); cells with
+ * a NaN corner have none. Writes segment k as (xy[4k], xy[4k+1]) - (xy[4k+2], xy[4k+3]); returns the
+ * number of segments, at most cap (the rest are dropped; 2 (nx - 1)(ny - 1) is always enough). */
+size_t gr_plot_contour(const double *x, size_t nx, const double *y, size_t ny, const double *value,
+                       double level, double *xy, size_t cap);
+
 /* ---------------------------------------------------------------------------------------------------
  * Building blocks, public for tests and for other figure writers. */
 

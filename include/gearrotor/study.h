@@ -166,6 +166,25 @@ typedef struct {
   gr_study_kv_iso_t kv_iso[GR_SWEEP_MAX_MESHES]; /* per mesh of sweep.n_mesh_loads (speed sweeps) */
 } gr_study_sweep_t;
 
+/* One state map of one case (analyses.maps, docs/state-maps.md): a speed sweep per value of the map's
+ * second key. Row r is rows[r], whose points are the speeds in increasing order; only each point's
+ * numbers are kept (its Poincare samples and waterfall row are freed once the row is done). */
+typedef struct {
+  const gr_map_spec_t *spec; /* the study's (owned by the case's study) */
+  char unit[32];             /* of the second key's values as written ("um"; "" = SI) */
+  size_t n_rows, n_speeds;
+  double *row_values; /* n_rows, in unit, increasing */
+  double *speeds;     /* n_speeds, rad/s, increasing */
+  gr_sweep_t *rows;   /* n_rows */
+  size_t n_chunks, resumed_chunks;
+  double seconds;
+} gr_study_map_t;
+
+/* The point of map m at row r and speed column k. */
+static inline const gr_sweep_point_t *gr_study_map_point(const gr_study_map_t *m, size_t r, size_t k) {
+  return &m->rows[r].points[k];
+}
+
 /* A critical speed of a variant set against the base's of the same line and mode number. */
 typedef struct {
   size_t critical;      /* index in the variant's campbell.critical */
@@ -185,6 +204,8 @@ typedef struct {
   gr_study_ucs_t ucs;
   size_t n_sweeps;
   gr_study_sweep_t sweeps[GR_MAX_SWEEPS];
+  size_t n_maps;
+  gr_study_map_t maps[GR_MAX_MAPS];
   /* Variants only: each sweep's bands against the base's sweep of the same name, and the critical
    * speeds against the base's. */
   gr_band_compare_t *compare[GR_MAX_SWEEPS];
@@ -289,6 +310,28 @@ gr_status gr_study_compute(const char *study_path, const gr_study_options_t *opt
                            gr_study_result_t *result, gr_error_t *err);
 
 void gr_study_result_free(gr_study_result_t *result);
+
+/* How a state map is scheduled; none of it changes a number of the map. */
+typedef struct {
+  int jobs;                               /* threads over each row's chunks (0 or 1: one) */
+  struct gr_dist *dist;                   /* MPI ranks sharing each row's chunks (NULL: this process) */
+  const char *journal;                    /* folder keeping each finished chunk (NULL: none) */
+  bool resume;                            /* reuse the journal's chunks of this very map */
+  const volatile sig_atomic_t *interrupt; /* nonzero: stop after the points in flight */
+  const gr_config_override_t *set;        /* the case's overrides, applied before the row's key */
+  size_t n_set;
+  gr_sweep_progress_fn progress; /* done and total count the whole map's points; NULL: none */
+  void *user;
+} gr_study_map_options_t;
+
+/* Computes state map `spec` of the study at study_path (its defaults read from `study`, loaded from that
+ * file with o->set): for each value of the second key, in increasing order, a speed sweep of the study
+ * with that value (gr_sweep_run with an origin, so journal, resume and MPI ranks work row by row, and the
+ * same map gives the same numbers however it is scheduled). Continuation runs along the speed within a
+ * row's chunks. On error *out is freed. */
+gr_status gr_study_map_run(const char *study_path, const gr_study_t *study, const gr_map_spec_t *spec,
+                           const gr_study_map_options_t *o, gr_study_map_t *out, gr_error_t *err);
+void gr_study_map_free(gr_study_map_t *map);
 
 /* The shown value of a swept value (rad/s -> rpm for speed). */
 double gr_study_sweep_display(const gr_study_sweep_t *sweep, double value);

@@ -85,6 +85,18 @@ typedef struct {
   gr_source_t probe_src; /* the `probe:` value (line 0: not given) */
 } gr_sweep_spec_t;
 
+/* A state map (`analyses.maps`, docs/state-maps.md): speed sweeps of the driver speed (the columns),
+ * one per value of a second study key (the rows). rows holds everything but the speeds: the second key
+ * and its values (param, from/to/step or values, as text), the probe, revolutions, method, lyapunov and
+ * chunk, read by the rules of a sweep over that key; it comes first, so a sweep key's offset is the
+ * map's too. */
+#define GR_MAX_MAPS 4
+typedef struct {
+  gr_sweep_spec_t rows;
+  double speed_from, speed_to, speed_step; /* rad/s */
+  gr_source_t speed_src;
+} gr_map_spec_t;
+
 typedef enum {
   GR_RESPONSE_UNBALANCE_MACHINE = 0, /* the gears' eccentricity */
   GR_RESPONSE_UNBALANCE_GRADE,       /* a test unbalance from a balance grade */
@@ -142,6 +154,8 @@ typedef struct {
   gr_source_t ucs_src;
   size_t n_sweeps;
   gr_sweep_spec_t sweeps[GR_MAX_SWEEPS];
+  size_t n_maps;
+  gr_map_spec_t maps[GR_MAX_MAPS];
   size_t n_snapshots; /* time response, spectrum, phase portrait, Poincare map, orbit at these speeds */
   double snapshots[GR_MAX_SNAPSHOTS]; /* rad/s */
   gr_source_t snapshot_src[GR_MAX_SNAPSHOTS];

@@ -110,6 +110,16 @@ typedef struct {
   gr_cli_sets_t versus_set;
 } sweep_args_t;
 
+typedef struct {
+  gr_cli_common_t c;
+  const char *out, *param, *probe, *map_name, *method;
+  const char *from_text, *to_text, *step_text;
+  double speed_from, speed_to, speed_step, revs, transient;
+  bool have_speed_from, have_speed_to, have_speed_step, have_revs, have_transient, lyapunov, resume;
+  long chunk;
+  bool have_chunk;
+} map_args_t;
+
 #define GR_CLI_MAX_PROBES 32
 
 typedef struct {

@@ -515,6 +515,62 @@ const gr_cli_spec_t gr_cli_sweep_spec = {
     .binds = sweep_binds,
     .n_binds = sizeof sweep_binds / sizeof sweep_binds[0]};
 
+static const gr_opt_id map_options[] = {
+    GR_OPT_PARAM,        GR_OPT_FROM,           GR_OPT_TO,           GR_OPT_SWEEP_STEP, GR_OPT_MAP_SPEED_FROM,
+    GR_OPT_MAP_SPEED_TO, GR_OPT_MAP_SPEED_STEP, GR_OPT_MAP_NAME,     GR_OPT_SET,        GR_OPT_PROBE,
+    GR_OPT_REVS,         GR_OPT_TRANSIENT_REVS, GR_OPT_MAP_LYAPUNOV, GR_OPT_CHUNK,      GR_OPT_METHOD,
+    GR_OPT_JOBS,         GR_OPT_RESUME,         GR_OPT_MAP_OUT,      GR_OPT_JSON,       GR_OPT_QUIET};
+
+static const gr_cli_bind_t map_binds[] = {
+    GR_BIND_TEXT(map_args_t, GR_OPT_PARAM, param),
+    GR_BIND_TEXT(map_args_t, GR_OPT_FROM, from_text),
+    GR_BIND_TEXT(map_args_t, GR_OPT_TO, to_text),
+    GR_BIND_TEXT(map_args_t, GR_OPT_SWEEP_STEP, step_text),
+    GR_BIND_DOUBLE_GIVEN(map_args_t, GR_OPT_MAP_SPEED_FROM, speed_from, have_speed_from),
+    GR_BIND_DOUBLE_GIVEN(map_args_t, GR_OPT_MAP_SPEED_TO, speed_to, have_speed_to),
+    GR_BIND_DOUBLE_GIVEN(map_args_t, GR_OPT_MAP_SPEED_STEP, speed_step, have_speed_step),
+    GR_BIND_TEXT(map_args_t, GR_OPT_MAP_NAME, map_name),
+    GR_BIND_TEXT(map_args_t, GR_OPT_PROBE, probe),
+    GR_BIND_DOUBLE_GIVEN(map_args_t, GR_OPT_REVS, revs, have_revs),
+    GR_BIND_DOUBLE_GIVEN(map_args_t, GR_OPT_TRANSIENT_REVS, transient, have_transient),
+    GR_BIND_FLAG(map_args_t, GR_OPT_MAP_LYAPUNOV, lyapunov),
+    GR_BIND_LONG_GIVEN(map_args_t, GR_OPT_CHUNK, chunk, have_chunk),
+    GR_BIND_TEXT(map_args_t, GR_OPT_METHOD, method),
+    GR_BIND_FLAG(map_args_t, GR_OPT_RESUME, resume),
+    GR_BIND_TEXT(map_args_t, GR_OPT_MAP_OUT, out),
+};
+
+const gr_cli_spec_t gr_cli_map_spec = {
+    .name = "map",
+    .usage =
+        "Usage: gearrotor map FILE --param KEY --from A --to B --step S [--speed-from RPM] [--speed-to RPM]\n"
+        "                     [--speed-step RPM] [--set KEY=VALUE ...] [--probe NAME] [--revs N]\n"
+        "                     [--transient-revs N] [--lyapunov] [--chunk N] [--method auto|simulate]\n"
+        "                     [--jobs N] [--resume] [--out DIR] [--json] [--quiet]\n"
+        "       gearrotor map FILE [--map NAME] [--set KEY=VALUE ...] [--jobs N] [--out DIR] [--json]\n"
+        "\n"
+        "State map: the steady state (period-N, quasi-periodic, chaotic) at every point of a grid of driver\n"
+        "speed (the columns) against a second numeric study key (the rows), with the probe's RMS and, with\n"
+        "--lyapunov, lambda1. Each row is a speed sweep at one value of KEY, so points continue along the\n"
+        "speed within chunks (--chunk) that start from the static equilibrium, and the numbers do not "
+        "depend\n"
+        "on --jobs or on MPI ranks (mpirun -np N gearrotor map ...). The options are the study format's\n"
+        "analyses.maps keys and are checked by the same rules; without --param the study's own map runs.\n"
+        "Prints, per row, the states other than period-1 along the speed. --resume (with --out) reuses the\n"
+        "chunks journalled in DIR.journal by a killed run. Details: docs/state-maps.md.\n"
+        "\n",
+    .options = map_options,
+    .n_options = sizeof map_options / sizeof map_options[0],
+    .trailer =
+        "Examples:\n"
+        "  gearrotor map examples/quick-review.yaml --param drive.torque --from 10 N*m --to 90 N*m \\\n"
+        "      --step 20 N*m --speed-from 2000 --speed-to 8000 --speed-step 500 --out torque-map\n"
+        "  gearrotor map examples/paper-helix-angle.yaml --jobs 2 --out helix-map\n",
+    .min_files = 1,
+    .max_files = 1,
+    .binds = map_binds,
+    .n_binds = sizeof map_binds / sizeof map_binds[0]};
+
 static const gr_opt_id response_options[] = {
     GR_OPT_SPEED_FROM,     GR_OPT_SPEED_TO,       GR_OPT_RESPONSE_STEP,
     GR_OPT_RESPONSE_PROBE, GR_OPT_RESPONSE_GRADE, GR_OPT_FORCED_CSV,

@@ -24,6 +24,8 @@ static const gr_cli_command_t commands[] = {
     {"simulate", "nonlinear time response at one speed (probes, RMS, CSV)", &gr_cli_simulate_spec,
      gr_cli_simulate},
     {"sweep", "speed sweep of the time response: bifurcation-diagram data", &gr_cli_sweep_spec, gr_cli_sweep},
+    {"map", "state map: the steady state over driver speed x a second study key", &gr_cli_map_spec,
+     gr_cli_map},
     {"continue", "periodic orbits continued in a parameter: stability, bifurcations", &gr_cli_continue_spec,
      gr_cli_continue},
     {"analyze", "spectrum, embedding, D2, 0-1 test, lambda1 and state label of a CSV series",

@@ -286,6 +286,22 @@ static const gr_cli_option_t table[] = {
      "per critical (1X driver solid, other shafts dashed), the bearings' own stiffness as labelled vertical "
      "lines",
      NULL, 0, 0, false},
+    {GR_OPT_MAP_SPEED_FROM, "--speed-from", NULL, 0, GR_ARG_SPEED, "RPM",
+     "lowest driver speed of the map's columns (bare numbers are rpm)", "the operating range's lowest", 0, 0,
+     false},
+    {GR_OPT_MAP_SPEED_TO, "--speed-to", NULL, 0, GR_ARG_SPEED, "RPM", "highest driver speed of the columns",
+     "the operating range's highest", 0, 0, false},
+    {GR_OPT_MAP_SPEED_STEP, "--speed-step", NULL, 0, GR_ARG_SPEED, "RPM", "speed step of the columns",
+     "20 speeds over the range", 0, 0, false},
+    {GR_OPT_MAP_NAME, "--map", NULL, 0, GR_ARG_TEXT, "NAME",
+     "without --param: run the study's analyses.maps entry of this name", "its first map", 0, 0, false},
+    {GR_OPT_MAP_LYAPUNOV, "--lyapunov", NULL, 0, GR_ARG_FLAG, NULL,
+     "also compute lambda1 at every point (the tangent method over 40 revolutions; about 10x the cost)", NULL,
+     0, 0, false},
+    {GR_OPT_MAP_OUT, "--out", NULL, 'o', GR_ARG_PATH, "DIR",
+     "write DIR/map.csv (every point), DIR/map.png|svg (the states with RMS contours) and, with lambda1, "
+     "DIR/map-lambda1.png|svg; DIR appears complete or not at all",
+     NULL, 0, 0, false},
 };
 
 const gr_cli_option_t *gr_cli_option(gr_opt_id id) {

@@ -338,7 +338,7 @@ static const gr__keydef range_item = POSITIVE("range", GR_Q_ANGULAR_SPEED, 0, BY
 static const gr__keydef analyses_keys[] = {
     KIND("modes", GR__K_MAP, 0),   KIND("campbell", GR__K_MAP, 0),   KIND("response", GR__K_MAP, 0),
     KIND("sweeps", GR__K_LIST, 0), KIND("snapshots", GR__K_LIST, 0), KIND("frf", GR__K_MAP, 0),
-    KIND("ucs", GR__K_MAP, 0),
+    KIND("ucs", GR__K_MAP, 0),     KIND("maps", GR__K_LIST, 0),
 };
 static const gr__keydef modes_keys[] = {
     POSITIVE("speed", GR_Q_ANGULAR_SPEED, 0, AT(gr_analyses_t, modes_speed)),
@@ -403,6 +403,28 @@ static const gr__keydef sweep_keys[] = {
     INT("chunk", 0, 1, 100000, "must be >= 1 and <= 100000", AT(gr_sweep_spec_t, chunk)),
 };
 static const gr__keydef sweep_speed_item = POSITIVE("from", GR_Q_ANGULAR_SPEED, 0, BY_CODE);
+/* A map: the keys of a sweep over its second key (rows), without continuation (a map classifies states;
+ * an orbit continued over both parameters is not what it computes), and its speeds. */
+static const gr__keydef map_keys[] = {
+    NAME("name", GR__REQ, AT(gr_sweep_spec_t, name)),
+    TEXT("param", GR__REQ, AT(gr_sweep_spec_t, param)),
+    TEXT("from", 0, AT(gr_sweep_spec_t, from_text)),
+    TEXT("to", 0, AT(gr_sweep_spec_t, to_text)),
+    TEXT("step", 0, AT(gr_sweep_spec_t, step_text)),
+    KIND("values", GR__K_LIST, 0),
+    REVS("revs", GR__LO_GT, "must be > 0 and <= 1e6", AT(gr_sweep_spec_t, revs)),
+    REVS("transient_revs", GR__LO_GE, "must be >= 0 and <= 1e6", AT(gr_sweep_spec_t, transient_revs)),
+    TEXT("probe", 0, AT(gr_sweep_spec_t, probe), SRC_AT(gr_sweep_spec_t, probe_src)),
+    BOOL("lyapunov", 0, AT(gr_sweep_spec_t, lyapunov)),
+    ENUM("method", 0, sweep_method_names, AT(gr_sweep_spec_t, simulate_only)),
+    INT("chunk", 0, 1, 100000, "must be >= 1 and <= 100000", AT(gr_sweep_spec_t, chunk)),
+    KIND("speed", GR__K_MAP, GR__REQ),
+};
+static const gr__keydef map_speed_keys[] = {
+    POSITIVE("from", GR_Q_ANGULAR_SPEED, GR__REQ, AT(gr_map_spec_t, speed_from)),
+    POSITIVE("to", GR_Q_ANGULAR_SPEED, GR__REQ, AT(gr_map_spec_t, speed_to)),
+    POSITIVE("step", GR_Q_ANGULAR_SPEED, GR__REQ, AT(gr_map_spec_t, speed_step)),
+};
 static const gr__keydef snapshot_item = POSITIVE("snapshots", GR_Q_ANGULAR_SPEED, 0, BY_CODE);
 static const gr__keydef variant_keys[] = {
     NAME("name", GR__REQ, AT(gr_variant_t, name)),
@@ -2242,11 +2264,13 @@ static void check_key_sweep(loader_t *L, gr__map *m, const char *path, const gr_
 
 /* A speed sweep's from/to/step are speeds, checked here; another key's range is text that the key's
  * own schema converts at each point of the sweep. */
-static void parse_sweep_spec(loader_t *L, const gr__ynode *node, const char *path, gr_sweep_spec_t *sw) {
+static bool parse_sweep_body(loader_t *L, const gr__ynode *node, const char *path, gr_sweep_spec_t *sw,
+                             const gr__keydef *table, size_t n_table, gr__map *mp) {
   gr__map m;
   set_src(L, &sw->src, node);
-  if (!gr__map_read(&m, &L->c, node, path, sweep_keys, N_OF(sweep_keys), sw))
-    return;
+  if (!gr__map_read(&m, &L->c, node, path, table, n_table, sw))
+    return false;
+  *mp = m;
   const bool speed = !strcmp(sw->param, "speed") || !strcmp(sw->param, "operating.speed");
   const bool range = gr__map_has(&m, "from") || gr__map_has(&m, "to") || gr__map_has(&m, "step");
   const gr__ynode *values = gr__map_value(&m, "values");
@@ -2254,7 +2278,7 @@ static void parse_sweep_spec(loader_t *L, const gr__ynode *node, const char *pat
     char kpath[GR__PATH_LEN];
     gr__path_key(kpath, path, "values");
     gr__report(&L->c, values, kpath, NULL, "give either from/to/step or values, not both");
-    return;
+    return true;
   }
   if (values) {
     char kpath[GR__PATH_LEN], ipath[GR__PATH_LEN], buf[256];
@@ -2262,36 +2286,36 @@ static void parse_sweep_spec(loader_t *L, const gr__ynode *node, const char *pat
     const size_t n = gr__list_open(&L->c, values, kpath, true);
     if (n > GR_MAX_SWEEP_VALUES) {
       gr__report(&L->c, values, kpath, NULL, "%zu values; at most %d", n, GR_MAX_SWEEP_VALUES);
-      return;
+      return true;
     }
     for (size_t i = 0; i < n; ++i) {
       gr__path_index(ipath, kpath, i);
       const gr__ynode *v = values->kids[i];
       if (v->kind != GR__Y_SCALAR || strlen(v->text) >= sizeof sw->values_text[0]) {
         gr__report(&L->c, v, ipath, gr__show(v, buf, sizeof buf), "expected one value with its unit");
-        return;
+        return true;
       }
       snprintf(sw->values_text[i], sizeof sw->values_text[i], "%s", v->text);
       if (speed && gr__scalar_num(&L->c, v, ipath, &sweep_speed_item, &sw->values[i]) != GR__GOT_OK)
-        return;
+        return true;
       if (speed && i > 0 && !(sw->values[i] > sw->values[i - 1])) {
         gr__report(&L->c, v, ipath, v->text, "the values must increase (the one before is %s)",
                    sw->values_text[i - 1]);
-        return;
+        return true;
       }
     }
     sw->n_values = n;
     if (!speed)
       check_key_sweep(L, &m, path, sw);
-    return;
+    return true;
   }
   if (!gr__map_has(&m, "from") || !gr__map_has(&m, "to") || !gr__map_has(&m, "step")) {
     gr__report(&L->c, m.node, path, NULL, "a sweep needs from, to and step, or a list of values");
-    return;
+    return true;
   }
   if (!speed) {
     check_key_sweep(L, &m, path, sw);
-    return;
+    return true;
   }
   const char *keys[3] = {"from", "to", "step"};
   double *out[3] = {&sw->from, &sw->to, &sw->step};
@@ -2313,6 +2337,57 @@ static void parse_sweep_spec(loader_t *L, const gr__ynode *node, const char *pat
     gr__report(&L->c, gr__map_value(&m, "step"), kpath, sw->step_text,
                "gives %.3g points from %s to %s; at most %d points in a sweep",
                floor((sw->to - sw->from) / sw->step) + 1, sw->from_text, sw->to_text, GR_MAX_SWEEP_POINTS);
+  }
+  return true;
+}
+
+static void parse_sweep_spec(loader_t *L, const gr__ynode *node, const char *path, gr_sweep_spec_t *sw) {
+  gr__map m;
+  parse_sweep_body(L, node, path, sw, sweep_keys, N_OF(sweep_keys), &m);
+}
+
+/* Points of a sweep spec over a study key: its list, or its range as written. */
+static double key_sweep_points(const gr_sweep_spec_t *sw) {
+  if (sw->n_values)
+    return (double)sw->n_values;
+  const double from = strtod(sw->from_text, NULL), to = strtod(sw->to_text, NULL),
+               step = strtod(sw->step_text, NULL);
+  return step > 0 && to >= from ? floor((to - from) / step + 1e-9) + 1 : 0;
+}
+
+/* A map: its rows by the rules of a sweep over the second key, its columns a range of driver speeds. */
+static void parse_map_spec(loader_t *L, const gr__ynode *node, const char *path, gr_map_spec_t *map) {
+  gr__map m;
+  char kpath[GR__PATH_LEN];
+  if (!parse_sweep_body(L, node, path, &map->rows, map_keys, N_OF(map_keys), &m))
+    return;
+  if (!strcmp(map->rows.param, "speed") || !strcmp(map->rows.param, "operating.speed")) {
+    gr__path_key(kpath, path, "param");
+    gr__report(&L->c, gr__map_value(&m, "param"), kpath, map->rows.param,
+               "a map's rows are a study key other than the speed (the speed runs along its columns: "
+               "speed: {from: ..., to: ..., step: ...})");
+    return;
+  }
+  const gr__ynode *speed = gr__map_value(&m, "speed");
+  gr__path_key(kpath, path, "speed");
+  set_src(L, &map->speed_src, speed);
+  gr__map sm;
+  if (!gr__map_read(&sm, &L->c, speed, kpath, map_speed_keys, N_OF(map_speed_keys), map))
+    return;
+  char spath[GR__PATH_LEN];
+  if (!(map->speed_to >= map->speed_from)) {
+    gr__path_key(spath, kpath, "to");
+    gr__report(&L->c, gr__map_value(&sm, "to"), spath, gr__map_text(&sm, "to"), "must be >= 'from' (%s)",
+               gr__map_text(&sm, "from"));
+    return;
+  }
+  const double cols = floor((map->speed_to - map->speed_from) / map->speed_step + 1e-9) + 1,
+               rows = key_sweep_points(&map->rows);
+  if (cols * rows > GR_MAX_SWEEP_POINTS) {
+    gr__path_key(spath, kpath, "step");
+    gr__report(&L->c, gr__map_value(&sm, "step"), spath, gr__map_text(&sm, "step"),
+               "gives %.3g speeds x %.3g rows = %.3g points; at most %d points in a map", cols, rows,
+               cols * rows, GR_MAX_SWEEP_POINTS);
   }
 }
 
@@ -2351,6 +2426,23 @@ static void parse_analyses(loader_t *L, const gr__ynode *node, const char *path)
                    "a sweep of this name is already given at line %d", a->sweeps[j].src.line);
   }
   a->n_sweeps = n;
+
+  const gr__ynode *maps = gr__map_value(&m, "maps");
+  gr__path_key(kpath, path, "maps");
+  n = gr__list_open(&L->c, maps, kpath, false);
+  if (n > GR_MAX_MAPS) {
+    gr__report(&L->c, maps, kpath, NULL, "%zu maps; at most %d", n, GR_MAX_MAPS);
+    n = 0;
+  }
+  for (size_t i = 0; i < n; i++) {
+    gr__path_index(ipath, kpath, i);
+    parse_map_spec(L, maps->kids[i], ipath, &a->maps[i]);
+    for (size_t j = 0; j < i; j++)
+      if (a->maps[i].rows.name[0] && strcmp(a->maps[i].rows.name, a->maps[j].rows.name) == 0)
+        gr__report(&L->c, maps->kids[i], ipath, a->maps[i].rows.name,
+                   "a map of this name is already given at line %d", a->maps[j].rows.src.line);
+  }
+  a->n_maps = n;
 
   const gr__ynode *snaps = gr__map_value(&m, "snapshots");
   gr__path_key(kpath, path, "snapshots");

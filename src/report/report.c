@@ -384,6 +384,13 @@ static gr_status convert_figures(const prep_t *p, json_t *root) {
       st = convert_figure_set(p, json_object_get(item, "figures"),
                               json_string_value(json_object_get(item, "data")));
   }
+  json_array_foreach(json_object_get(root, "maps"), i, item) {
+    const char *data = json_string_value(json_object_get(item, "data"));
+    if (st == GR_OK)
+      st = convert_figure(p, item, "figure", 1, data);
+    if (st == GR_OK)
+      st = convert_figure(p, item, "figure_lambda", 1, data);
+  }
   json_array_foreach(json_object_get(root, "snapshots"), i, item) {
     if (st == GR_OK)
       st = convert_figure_set(p, json_object_get(item, "figures"), NULL);
@@ -396,8 +403,8 @@ static int has_content(const json_t *v) {
 }
 
 static gr_status add_view(json_t *root, gr_error_t *err) {
-  static const char *const SECTIONS[] = {"model", "modal",  "response",  "stability", "frf",
-                                         "ucs",   "sweeps", "snapshots", "variants",  "provenance"};
+  static const char *const SECTIONS[] = {"model",  "modal", "response",  "stability", "frf",       "ucs",
+                                         "sweeps", "maps",  "snapshots", "variants",  "provenance"};
   json_t *view = json_object();
   if (!view)
     return nomem(err);

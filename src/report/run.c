@@ -157,6 +157,13 @@ static gr_status write_case_data(const run_t *r, const gr_study_case_t *c, gr_er
       free(p);
     }
   }
+  for (size_t i = 0; st == GR_OK && i < c->n_maps; ++i) {
+    st = (p = in_dir(r, err, "data/%smap-%s.csv", prefix, c->maps[i].spec->rows.name))
+             ? gr_figures_map_csv(&c->maps[i], p, err)
+             : GR_E_NOMEM;
+    free(p);
+    p = NULL;
+  }
   return st;
 }
 
@@ -504,6 +511,23 @@ static gr_status sweep_figures(run_t *r, gr_error_t *err) {
   return st;
 }
 
+/* The base case's maps (a variant's are in its data, not drawn). */
+static gr_status map_figures(run_t *r, gr_error_t *err) {
+  const gr_study_case_t *c = &r->res.base;
+  const double t0 = gr_monotonic_seconds();
+  gr_status st = GR_OK;
+  for (size_t i = 0; st == GR_OK && i < c->n_maps; ++i) {
+    const gr_study_map_t *m = &c->maps[i];
+    char *fig = in_dir(r, err, "fig/map-%s", m->spec->rows.name),
+         *lambda = in_dir(r, err, "fig/map-%s-lambda1", m->spec->rows.name);
+    st = fig && lambda ? gr_figures_map(m, fig, gr_figures_map_has_lambda(m) ? lambda : NULL, err)
+                       : GR_E_NOMEM;
+    GR_FREE_ALL(fig, lambda);
+  }
+  timing(r, "map figures", t0);
+  return st;
+}
+
 static gr_status snapshot_figures(run_t *r, gr_error_t *err) {
   const gr_study_case_t *c = &r->res.base;
   gr_status st = GR_OK;
@@ -584,6 +608,8 @@ static gr_status write_all(run_t *r, gr_run_result_t *out, gr_error_t *err) {
     st = linear_figures(r, err);
   if (st == GR_OK)
     st = sweep_figures(r, err);
+  if (st == GR_OK)
+    st = map_figures(r, err);
   if (st == GR_OK)
     st = snapshot_figures(r, err);
   if (st != GR_OK)

@@ -912,6 +912,123 @@ static json_t *sweeps_json(const ctx_t *x, const gr_study_case_t *c) {
   return arr;
 }
 
+/* ---- state maps ---- */
+
+/* A row of a map in words: its bands other than period-1, e.g. "period-2 3000-3400 rpm; chaotic 5200 rpm". */
+static void map_row_text(const gr_sweep_t *row, char *buf, size_t len, gr_error_t *err) {
+  gr_band_t *bands = NULL;
+  size_t nb = 0;
+  buf[0] = '\0';
+  if (gr_sweep_bands(row, &bands, &nb, err) != GR_OK) {
+    snprintf(buf, len, "(bands not available)");
+    return;
+  }
+  size_t o = 0;
+  for (size_t b = 0; b < nb && o < len; ++b) {
+    const gr_band_t *bd = &bands[b];
+    if (!bd->failed && bd->label == GR_STATE_PERIODIC && bd->period <= 1)
+      continue;
+    char lab[48];
+    gr_state_text(bd->label, bd->period, bd->failed, lab, sizeof lab);
+    const double a = bd->from * GR_RPM_PER_RAD_S, z = bd->to * GR_RPM_PER_RAD_S;
+    if (bd->n_points > 1)
+      o += (size_t)snprintf(buf + o, len - o, "%s%s %.0f–%.0f rpm", o ? "; " : "", lab, a, z);
+    else
+      o += (size_t)snprintf(buf + o, len - o, "%s%s %.0f rpm", o ? "; " : "", lab, a);
+  }
+  if (!o)
+    snprintf(buf, len, "period-1 throughout");
+  free(bands);
+}
+
+static json_t *map_json(const ctx_t *x, const gr_study_case_t *c, const gr_study_map_t *m) {
+  const gr_sweep_spec_t *spec = &m->spec->rows;
+  char prefix[GR_NAME_MAX + 16], data[300], fig[300], fig_l[300];
+  gr__report_case_prefix(c, prefix, sizeof prefix);
+  snprintf(data, sizeof data, "data/%smap-%s.csv", prefix, spec->name);
+  snprintf(fig, sizeof fig, "fig/map-%s", spec->name);
+  snprintf(fig_l, sizeof fig_l, "fig/map-%s-lambda1", spec->name);
+  const char *probe_unit = m->n_rows ? m->rows[0].unit : "";
+  const double scale = !strcmp(probe_unit, "m") ? 1e6 : 1;
+  json_t *o = json_object(), *values = json_array(), *speeds = json_array(), *grid = json_array(),
+         *table = json_array(), *counts = json_array();
+  json_object_set_new(o, "name", json_string(spec->name));
+  json_object_set_new(o, "param", json_string(spec->param));
+  json_object_set_new(o, "unit", json_string(m->unit));
+  json_object_set_new(o, "probe", json_string(m->n_rows ? m->rows[0].probe : spec->probe));
+  json_object_set_new(o, "probe_unit", json_string(probe_unit));
+  json_object_set_new(o, "rms_unit", json_string(scale == 1e6 ? "um" : probe_unit));
+  json_object_set_new(o, "method", json_string(spec->simulate_only ? "simulate" : "auto"));
+  json_object_set_new(o, "lyapunov", json_boolean(spec->lyapunov));
+  json_object_set_new(o, "rows", json_integer((json_int_t)m->n_rows));
+  json_object_set_new(o, "speeds", json_integer((json_int_t)m->n_speeds));
+  json_object_set_new(o, "points", json_integer((json_int_t)(m->n_rows * m->n_speeds)));
+  json_object_set_new(o, "chunks", json_integer((json_int_t)m->n_chunks));
+  json_object_set_new(o, "data", existing(x, data));
+  json_object_set_new(o, "figure", c->variant ? json_null() : figure(x, fig, data));
+  json_object_set_new(o, "figure_lambda", c->variant ? json_null() : figure(x, fig_l, data));
+  for (size_t k = 0; k < m->n_speeds; ++k)
+    json_array_append_new(speeds, json_real(m->speeds[k] * GR_RPM_PER_RAD_S));
+  /* points of each state, as the figure's legend names them */
+  size_t n_state[8] = {0}, from_orbit = 0, failed = 0;
+  static const char *const names[8] = {"period-1",       "period-2", "period-4",     "period-N, other",
+                                       "quasi-periodic", "chaotic",  "undetermined", "failed"};
+  for (size_t r = 0; r < m->n_rows; ++r) {
+    json_array_append_new(values, json_real(m->row_values[r]));
+    json_t *states = json_array(), *rms = json_array(), *lambda = json_array();
+    double rms_max = -INFINITY;
+    size_t row_failed = 0;
+    for (size_t k = 0; k < m->n_speeds; ++k) {
+      const gr_sweep_point_t *p = gr_study_map_point(m, r, k);
+      const bool ok = p->status == GR_OK;
+      char lab[48];
+      gr_state_text(p->label, p->period, !ok, lab, sizeof lab);
+      json_array_append_new(states, json_string(lab));
+      json_array_append_new(rms, num(ok ? p->rms * scale : NAN));
+      json_array_append_new(lambda, num(ok ? p->lambda1 : NAN));
+      from_orbit += p->from_orbit;
+      row_failed += !ok;
+      if (ok)
+        rms_max = fmax(rms_max, p->rms * scale);
+      const size_t kind = !ok                                   ? 7
+                          : p->label == GR_STATE_PERIODIC       ? (p->period <= 1   ? 0
+                                                                   : p->period == 2 ? 1
+                                                                   : p->period == 4 ? 2
+                                                                                    : 3)
+                          : p->label == GR_STATE_QUASI_PERIODIC ? 4
+                          : p->label == GR_STATE_CHAOTIC        ? 5
+                                                                : 6;
+      ++n_state[kind];
+    }
+    failed += row_failed;
+    char text[1024];
+    map_row_text(&m->rows[r], text, sizeof text, NULL);
+    json_array_append_new(grid, json_pack("{s:f, s:o, s:o, s:o}", "value", m->row_values[r], "states", states,
+                                          "rms", rms, "lambda1", lambda));
+    json_array_append_new(table, json_pack("{s:f, s:s, s:o, s:I}", "value", m->row_values[r], "states", text,
+                                           "rms_max", num(rms_max), "failed", (json_int_t)row_failed));
+  }
+  for (size_t k = 0; k < 8; ++k)
+    if (n_state[k])
+      json_array_append_new(counts,
+                            json_pack("{s:s, s:I}", "state", names[k], "points", (json_int_t)n_state[k]));
+  json_object_set_new(o, "values", values);
+  json_object_set_new(o, "speeds_rpm", speeds);
+  json_object_set_new(o, "counts", counts);
+  json_object_set_new(o, "points_from_orbit", json_integer((json_int_t)from_orbit));
+  json_object_set_new(o, "failed_points", json_integer((json_int_t)failed));
+  json_object_set_new(o, "table", table);
+  json_object_set_new(o, "grid", grid);
+  return o;
+}
+
+static json_t *maps_json(const ctx_t *x, const gr_study_case_t *c) {
+  json_t *arr = json_array();
+  for (size_t i = 0; i < c->n_maps; ++i)
+    json_array_append_new(arr, map_json(x, c, &c->maps[i]));
+  return arr;
+}
+
 /* ---- criteria and verdicts ---- */
 
 static json_t *criteria_json(const gr_study_case_t *c) {
@@ -1021,6 +1138,7 @@ static json_t *variant_json(const ctx_t *x, const gr_study_case_t *v) {
   json_object_set_new(o, "frf", frf_json(x, v));
   json_object_set_new(o, "ucs", ucs_json(x, v));
   json_object_set_new(o, "sweeps", sweeps_json(x, v));
+  json_object_set_new(o, "maps", maps_json(x, v));
   json_object_set_new(o, "comparison", comparison_json(base, v));
   return o;
 }
@@ -1126,6 +1244,7 @@ json_t *gr__report_summary(const gr_study_result_t *res, const gr__summary_info_
   json_object_set_new(s, "frf", frf_json(&x, base));
   json_object_set_new(s, "ucs", ucs_json(&x, base));
   json_object_set_new(s, "sweeps", sweeps_json(&x, base));
+  json_object_set_new(s, "maps", maps_json(&x, base));
   json_object_set_new(s, "snapshots", snapshots_json(&x));
   for (size_t v = 0; v < res->n_variants; ++v)
     json_array_append_new(variants, variant_json(&x, &res->variants[v]));

@@ -330,7 +330,7 @@ gr_status gr_study_check_memory(const gr_study_t *study, const gr_study_memory_t
 /* A sweep's probe must be one the model records: checked here, at its line, with the closest name,
  * rather than when the sweep's first point asks for it. */
 static gr_status check_probe(const gr_system_t *sys, const gr_model_t *model, const gr_sweep_spec_t *s,
-                             size_t index, gr_error_t *err) {
+                             const char *list, size_t index, gr_error_t *err) {
   if (!s->probe[0])
     return GR_OK;
   gr_probe_t probe;
@@ -364,8 +364,8 @@ static gr_status check_probe(const gr_system_t *sys, const gr_model_t *model, co
     snprintf(hint, sizeof hint, "did you mean '%s'? ", near);
   const gr_source_t *at = s->probe_src.line ? &s->probe_src : &s->src;
   return gr_error_add(err, GR_E_INPUT,
-                      "%s:%d:%d: error: analyses.sweeps[%zu].probe: %s: no such probe; %s(probes: %s)",
-                      at->file, at->line, at->column, index, s->probe, hint, names);
+                      "%s:%d:%d: error: analyses.%s[%zu].probe: %s: no such probe; %s(probes: %s)", at->file,
+                      at->line, at->column, list, index, s->probe, hint, names);
 }
 
 /* The rk4 step at each snapshot speed: an explicit step beyond the stability limit is refused by the
@@ -410,7 +410,12 @@ gr_status gr_study_check(const gr_study_t *study, const gr_model_t *model, gr_er
   const gr_system_t *sys = &study->system;
   gr_status worst = GR_OK;
   for (size_t i = 0; i < study->analyses.n_sweeps; ++i) {
-    const gr_status st = check_probe(sys, model, &study->analyses.sweeps[i], i, err);
+    const gr_status st = check_probe(sys, model, &study->analyses.sweeps[i], "sweeps", i, err);
+    if (st != GR_OK)
+      worst = st;
+  }
+  for (size_t i = 0; i < study->analyses.n_maps; ++i) {
+    const gr_status st = check_probe(sys, model, &study->analyses.maps[i].rows, "maps", i, err);
     if (st != GR_OK)
       worst = st;
   }

@@ -335,7 +335,7 @@ static gr_status case_response(runner_t *r, gr_study_case_t *c, gr_error_t *err)
 
 typedef struct {
   const runner_t *r;
-  const char *tag;
+  const char *tag; /* "sweep NAME" or "map NAME" (with /VARIANT) */
   double started;
 } progress_t;
 
@@ -347,9 +347,9 @@ static int sweep_progress(void *user, size_t done, size_t total, const gr_sweep_
   char lab[48];
   gr_state_text(pt->label, pt->period, 0, lab, sizeof lab);
   if (pt->status != GR_OK)
-    say(p->r, "%ssweep %s: FAILED %s", isatty(STDERR_FILENO) ? "\n" : "", p->tag, pt->message);
+    say(p->r, "%s%s: FAILED %s", isatty(STDERR_FILENO) ? "\n" : "", p->tag, pt->message);
   if (!isatty(STDERR_FILENO)) {
-    say(p->r, "sweep %s %zu/%zu at %.0f rpm: %s", p->tag, done, total, pt->speed * GR_RPM_PER_RAD_S,
+    say(p->r, "%s %zu/%zu at %.0f rpm: %s", p->tag, done, total, pt->speed * GR_RPM_PER_RAD_S,
         pt->status == GR_OK ? lab : "FAILED");
     return 0;
   }
@@ -360,8 +360,8 @@ static int sweep_progress(void *user, size_t done, size_t total, const gr_sweep_
   for (size_t i = 0; i < 30; ++i)
     bar[i] = i < filled ? '#' : '.';
   bar[30] = '\0';
-  fprintf(stderr, "\rrun: sweep %-20.20s [%s] %zu/%zu  %d:%02d left  (%.0f rpm: %-14s)", p->tag, bar, done,
-          total, (int)(left / 60), (int)fmod(left, 60), pt->speed * GR_RPM_PER_RAD_S,
+  fprintf(stderr, "\rrun: %-26.26s [%s] %zu/%zu  %d:%02d left  (%.0f rpm: %-14s)", p->tag, bar, done, total,
+          (int)(left / 60), (int)fmod(left, 60), pt->speed * GR_RPM_PER_RAD_S,
           pt->status == GR_OK ? lab : "FAILED");
   if (done == total)
     fputc('\n', stderr);
@@ -567,7 +567,9 @@ static gr_status case_sweep(runner_t *r, gr_study_case_t *c, size_t i, gr_error_
   req.interrupt = r->opt->interrupt;
   /* A speed sweep of a variant runs on the variant's own model; other keys rebuild it per point. */
   const gr_sweep_builder_t builder = {gr_sweep_param_build, &param};
-  progress_t pr = {r, tag, gr_monotonic_seconds()};
+  char progress_tag[sizeof tag + 8];
+  snprintf(progress_tag, sizeof progress_tag, "sweep %s", tag);
+  progress_t pr = {r, progress_tag, gr_monotonic_seconds()};
   gr_status st = gr_sweep_run(&c->study, &c->model, s->speed ? NULL : &builder, &req, sweep_progress, &pr,
                               &s->sweep, err);
   if (st != GR_OK)
@@ -596,6 +598,39 @@ static gr_status case_sweep(runner_t *r, gr_study_case_t *c, size_t i, gr_error_
   }
   s->seconds = gr_monotonic_seconds() - t0;
   return st;
+}
+
+/* ---- state maps ---- */
+
+static gr_status case_map(runner_t *r, gr_study_case_t *c, size_t i, gr_error_t *err) {
+  const gr_map_spec_t *spec = &c->study.analyses.maps[i];
+  char tag[2 * GR_NAME_MAX + 8];
+  if (c->variant)
+    snprintf(tag, sizeof tag, "map %s/%s", spec->rows.name, c->name);
+  else
+    snprintf(tag, sizeof tag, "map %s", spec->rows.name);
+  const double t0 = gr_monotonic_seconds();
+  progress_t pr = {r, tag, gr_monotonic_seconds()};
+  const gr_study_map_options_t o = {.jobs = r->opt->jobs,
+                                    .dist = r->opt->dist,
+                                    .journal = r->opt->journal,
+                                    .resume = r->opt->resume,
+                                    .interrupt = r->opt->interrupt,
+                                    .set = c->n_set ? c->set : NULL,
+                                    .n_set = c->n_set,
+                                    .progress = sweep_progress,
+                                    .user = &pr};
+  gr_study_map_t *m = &c->maps[i];
+  gr_status st = gr_study_map_run(r->study_path, &c->study, spec, &o, m, err);
+  if (st != GR_OK)
+    return st;
+  for (size_t row = 0; row < m->n_rows; ++row)
+    for (size_t k = 0; k < m->rows[row].n_points; ++k)
+      c->failed_points += m->rows[row].points[k].status != GR_OK;
+  if (m->resumed_chunks)
+    say(r, "%s: %zu of %zu chunks from the journal", tag, m->resumed_chunks, m->n_chunks);
+  timing(r, t0, "%s", tag);
+  return GR_OK;
 }
 
 /* ---- criteria ---- */
@@ -902,6 +937,9 @@ static gr_status case_compute(runner_t *r, gr_study_case_t *c, gr_error_t *err) 
   c->n_sweeps = c->study.analyses.n_sweeps;
   for (size_t i = 0; st == GR_OK && i < c->n_sweeps; ++i)
     st = case_sweep(r, c, i, err);
+  c->n_maps = c->study.analyses.n_maps;
+  for (size_t i = 0; st == GR_OK && i < c->n_maps; ++i)
+    st = case_map(r, c, i, err);
   return st;
 }
 
@@ -1055,6 +1093,8 @@ static void case_free(gr_study_case_t *c) {
       gr_orbit_diagram_free(&c->sweeps[i].orbits);
     free(c->compare[i]);
   }
+  for (size_t i = 0; i < GR_MAX_MAPS; ++i)
+    gr_study_map_free(&c->maps[i]);
   free(c->shifts);
   gr_model_free(&c->model);
   gr_study_free(&c->study);

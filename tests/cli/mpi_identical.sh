@@ -4,7 +4,8 @@
 # (docs/architecture.md), deterministic output; issue 7, Scale. Also checks that the ranks really
 # shared the sweep: rank 0 computes chunks 0 and 2 of the 4-chunk speed sweep and receives 1 and 3
 # afterwards, so its second progress line is the third speed (3000 rpm), where one process reports
-# 2500 rpm second.
+# 2500 rpm second. The state map's rows are shared alike, and its data and summary compared with the
+# rest (issue 20: an MPI run of a small map is identical to the threaded run).
 # Usage: mpi_identical.sh GEARROTOR STUDY WORKDIR   (exit 77: no mpirun, skipped)
 set -u
 cli=$1 study=$2 work=$3
@@ -25,6 +26,10 @@ name=$(ls "$work/one")
 [ -n "$name" ] && [ -f "$work/one/$name/summary.json" ] || fail "no report in $work/one"
 grep -q "sweep speed 2/4 at 2500 rpm" "$work/one.log" || fail "1 worker: unexpected progress order"
 grep -q "sweep speed 2/4 at 3000 rpm" "$work/mpi.log" || { cat "$work/mpi.log"; fail "2 ranks: rank 0 computed every chunk"; }
+# The state map's rows are shared the same way (each row a speed sweep of one-point chunks).
+grep -q "map torque 2/8 at 2500 rpm" "$work/one.log" || fail "1 worker: unexpected map progress order"
+grep -q "map torque 2/8 at 3000 rpm" "$work/mpi.log" || { cat "$work/mpi.log"; fail "2 ranks: rank 0 computed every map chunk"; }
+grep -q "map torque 6/8 at 3000 rpm" "$work/mpi.log" || { cat "$work/mpi.log"; fail "2 ranks: the map's second row was not shared"; }
 
 files=$(cd "$work/one/$name" && ls data/*.csv)
 [ -n "$files" ] || fail "no data files"
@@ -44,4 +49,5 @@ if a != b:
     sys.exit("summary.json differs outside provenance")
 PY
 done
+[ -f "$work/mpi/$name/data/map-torque.csv" ] || fail "no state map data"
 echo "identical: $files summary.json (1 worker, 2 threads, 2 MPI ranks)"

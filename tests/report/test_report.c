@@ -390,7 +390,11 @@ static void test_fixture_page(void **state) {
   assert_contains(html, "no per-cent change: the base has no chaotic band");
   assert_int_equal(count(html, "<tr class=\"changed\">"), 3);
   /* Figures: one <img> each, with the PNG's size, its SVG and CSV links; videos with their posters. */
-  assert_int_equal(count(html, "<img "), 19);
+  /* The state map: its figure, its counts and each row's states in words. */
+  assert_contains(html, "<section id=\"maps\">");
+  assert_contains(html, "<td class=\"num\">10</td><td>chaotic 8000 rpm</td>");
+  assert_contains(html, "<img src=\"fig/map-te.png\"");
+  assert_int_equal(count(html, "<img "), 20);
   assert_contains(html,
                   "<img src=\"fig/sweep-te10-rms.png\" alt=\"RMS of mesh.dte against speed, sweep te10\" "
                   "width=\"400\" height=\"250\">");
@@ -438,13 +442,14 @@ static void test_empty_sections_vanish(void **state) {
   study_open(&s);
   json_object_set_new(s.summary, "sweeps", json_array());
   json_object_set_new(s.summary, "snapshots", json_array());
+  json_object_set_new(s.summary, "maps", json_array());
   json_object_set_new(s.summary, "variants", json_array());
   json_object_set_new(s.summary, "modal", json_null());
   char *html = render_ok(&s);
   check_balance(html);
   check_references(html, s.dir);
-  static const char *const GONE[] = {"sweeps", "snapshots", "variants", "modal"};
-  for (size_t k = 0; k < 4; ++k) {
+  static const char *const GONE[] = {"sweeps", "snapshots", "variants", "modal", "maps"};
+  for (size_t k = 0; k < 5; ++k) {
     char a[64], b[64];
     snprintf(a, sizeof a, "id=\"%s\"", GONE[k]);
     snprintf(b, sizeof b, "href=\"#%s\"", GONE[k]);
@@ -457,6 +462,7 @@ static void test_empty_sections_vanish(void **state) {
   assert_contains(html, "<section id=\"provenance\">");
   assert_contains(html, "Not part of this study (no data):");
   assert_contains(html, "<span class=\"tag\">sweeps</span>");
+  assert_contains(html, "<span class=\"tag\">state maps</span>");
   assert_contains(html, "<span class=\"tag\">modes</span>");
   assert_lacks(html, "<span class=\"tag\">model</span>");
   /* Only the render is left of the figures. */
