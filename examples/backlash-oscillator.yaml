@@ -4,8 +4,8 @@
 # with d = r_b1 th1 - r_b2 th2 the mesh deflection, m_e = 1 / (r_b1^2/I1 + r_b2^2/I2), F_m = T / r_b1 and,
 # from a load-torque ripple A cos(W t) on the wheel, F_a = m_e r_b2 A / I2 (docs/validation.md section 2.6).
 # While the teeth stay in contact the oscillator is linear; they separate only in a band of speeds around
-# the mesh resonance, whose edges have a closed form. `gearrotor run` sweeps the speed across it (about
-# 5 s on two cores): see the report's "Tooth separation" figure, and data/gear_loads.csv. The same machine
+# the mesh resonance, whose edges have a closed form. `gearrotor run` sweeps the speed across it: see the
+# report's "Tooth separation" figure, and data/gear_loads.csv. The same machine
 # without the analyses is tests/data/backlash-oscillator.yaml, which tests/validation/test_backlash_band.c
 # checks against the closed form (the test also checks that both files hold the same machine).
 #
@@ -89,11 +89,13 @@ simulate:
   revs: 20
   samples_per_rev: 64
 
-# The driver speed, not the wheel's, is swept. Each point starts from rest (chunk: 1). Points continued
-# from one another would depend on the direction: continued downward from inside the band
-# (`gearrotor sweep --direction down`), the teeth go on separating below its lower edge, the jump of a
-# softening oscillator (docs/validation.md section 2.6).
+# The driver speed, not the wheel's, is swept, upward, each point continued from the one before (one
+# chunk) and every transient integrated: the papers' sweep up. The teeth separate from 15500 to 19250 rpm
+# on this grid; the closed form says 15442 to 19402 rpm. A start from rest at each point (chunk: 1) finds
+# the impact motion from 15225 rpm already, and a sweep down (`gearrotor sweep --direction down`) keeps
+# it down to 12750 rpm: below the band the two motions coexist, the jump of docs/validation.md
+# section 2.6. `gearrotor run` takes about 7 s on one core.
 analyses:
   modes: {count: 3}
   sweeps:
-    - {name: speed, from: 12000 rpm, to: 24000 rpm, step: 250 rpm, chunk: 1}
+    - {name: speed, from: 12000 rpm, to: 24000 rpm, step: 250 rpm, chunk: 100, method: simulate}

@@ -21,13 +21,14 @@
  * - mesh mode against sqrt(k / m_e): 1e-3 relative (-2.0e-4). What separates the model from the
  *   oscillator is the bearings' compliance in series with the mesh: k / k_b = 2e-4 per gear, -2e-4 in
  *   frequency.
- * - no impact: separation fraction exactly 0; impact: > 0; at r_lo (1 -/+ 2 %) and r_hi (1 -/+ 2 %),
- *   where the linear X is 0.90, 1.13, 1.21 and 0.84 times F_m / k.
- * - at the two no-impact points, 0.5 % on X (the probe's half range) and on the mesh force's dynamic
- *   amplitude k X sqrt(1 + (2 zeta r)^2) (+1.1e-3, -1.5e-3), and 0.5 % of X on the Poincare sample
- *   (d, d' / W) against X (cos phi, sin phi), the phase (1.1e-3, 1.8e-3). The sampled range misses at
+ * - no impact: separation fraction exactly 0, at r_lo x 0.90, 0.94, 0.98 and r_hi x 1.02, where the linear
+ *   X is 0.64, 0.74, 0.90 and 0.84 times F_m / k; impact: > 0, at r_lo x 1.02 and r_hi x 0.98 (1.13 and
+ *   1.21 times F_m / k).
+ * - at the no-impact points, 0.5 % on X (the probe's half range) and on the mesh force's dynamic
+ *   amplitude k X sqrt(1 + (2 zeta r)^2) (found 5.8e-4 to 1.5e-3), and 0.5 % of X on the Poincare sample
+ *   (d, d' / W) against X (cos phi, sin phi), the phase (6.6e-4 to 1.8e-3). The sampled range misses at
  *   most 1 - cos(pi / 256) = 8e-5; the series compliance moves X by about 1e-3 next to the band. With
- *   the model's own mesh mode in place of sqrt(k / m_e), X must agree to 5e-4 (6e-5, 8e-5): the time
+ *   the model's own mesh mode in place of sqrt(k / m_e), X must agree to 5e-4 (at most 8e-5): the time
  *   response and the modal analysis agree once the series compliance is in both.
  * - mean deflection b + F_m / k and mean force F_m = T / r_b1: 1e-6 relative (torque balance). */
 #include <setjmp.h>
@@ -243,8 +244,15 @@ static void run_sweep(const gr_study_t *study, const gr_model_t *model, const do
   }
 }
 
-/* 2. Each point from the static equilibrium (chunks of one point): no separation just outside the band,
- * separation just inside it, and outside it the linear response. */
+/* 2. A sweep up in speed, as the papers sweep their frequency: one chunk, each point continued from the
+ * previous one's final state, from the static equilibrium at the first. No separation below the band
+ * and above it, separation just inside both edges, and outside it the linear response.
+ *
+ * Why continued and not each point from rest: below r_lo the no-impact motion coexists with an impact
+ * motion (test_jump_below_band), and a start from rest falls into the impact motion's basin from
+ * r_lo (1 - 1.4 %) on (measured: none at 15200 rpm, 44 % apart at 15225 rpm), 0.6 % from the test's
+ * point. A sweep up in steps of 4 % stays on the no-impact branch up to its end, as the papers' sweeps
+ * up do; on the upper edge the branches join without a jump. */
 static void test_band_edges(void **state) {
   (void)state;
   gr_study_t study;
@@ -252,10 +260,11 @@ static void test_band_edges(void **state) {
   const sdof_t o = load_oscillator(&study, &model);
   double r_lo, r_hi;
   band(&o, &r_lo, &r_hi);
-  const double r[4] = {r_lo * 0.98, r_lo * 1.02, r_hi * 0.98, r_hi * 1.02};
-  const bool impact[4] = {false, true, true, false};
-  double speeds[4];
-  for (int i = 0; i < 4; ++i)
+  enum { N = 6 };
+  const double r[N] = {r_lo * 0.90, r_lo * 0.94, r_lo * 0.98, r_lo * 1.02, r_hi * 0.98, r_hi * 1.02};
+  const bool impact[N] = {false, false, false, true, true, false};
+  double speeds[N];
+  for (int i = 0; i < N; ++i)
     speeds[i] = driver_speed(&o, r[i]);
   /* The model's own mesh mode, for the sharper check below. */
   gr_modes_t modes;
@@ -264,8 +273,8 @@ static void test_band_edges(void **state) {
   const double wn_model = modes.modes[im].wn_rad_s;
   gr_modes_free(&modes);
   gr_sweep_t sw;
-  run_sweep(&study, &model, speeds, 4, GR_SWEEP_UP, 1, &sw);
-  for (int i = 0; i < 4; ++i) {
+  run_sweep(&study, &model, speeds, N, GR_SWEEP_UP, N, &sw);
+  for (int i = 0; i < N; ++i) {
     const gr_sweep_point_t *p = &sw.points[i];
     const gr_mesh_load_t *l = &p->mesh_loads[0];
     const double X = amplitude(&o, r[i]);
