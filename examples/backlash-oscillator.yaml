@@ -90,8 +90,8 @@ simulate:
   samples_per_rev: 64
 
 # The driver speed, not the wheel's, is swept, upward, each point continued from the one before (one
-# chunk) and every transient integrated: the papers' sweep up. The teeth separate from 15500 to 19250 rpm
-# on this grid; the closed form says 15442 to 19402 rpm. A start from rest at each point (chunk: 1) finds
+# chunk) and every transient integrated: a slow sweep up. The teeth separate from 15500 to 19250 rpm on
+# this grid; the closed form says 15442 to 19402 rpm. A start from rest at each point (chunk: 1) finds
 # the impact motion from 15225 rpm already, and a sweep down (`gearrotor sweep --direction down`) keeps
 # it down to 12750 rpm: below the band the two motions coexist, the jump of docs/validation.md
 # section 2.6. `gearrotor run` takes about 7 s on one core.

@@ -244,15 +244,15 @@ static void run_sweep(const gr_study_t *study, const gr_model_t *model, const do
   }
 }
 
-/* 2. A sweep up in speed, as the papers sweep their frequency: one chunk, each point continued from the
- * previous one's final state, from the static equilibrium at the first. No separation below the band
+/* 2. A slow sweep up in speed: one chunk, each point continued from the previous one's final state, from
+ * the static equilibrium at the first. No separation below the band
  * and above it, separation just inside both edges, and outside it the linear response.
  *
  * Why continued and not each point from rest: below r_lo the no-impact motion coexists with an impact
  * motion (test_jump_below_band), and a start from rest falls into the impact motion's basin from
  * r_lo (1 - 1.4 %) on (measured: none at 15200 rpm, 44 % apart at 15225 rpm), 0.6 % from the test's
- * point. A sweep up in steps of 4 % stays on the no-impact branch up to its end, as the papers' sweeps
- * up do; on the upper edge the branches join without a jump. */
+ * point. A sweep up in steps of 4 % stays on the no-impact branch up to its end (checked to r_lo x 0.995
+ * with 5 % steps); on the upper edge the branches join without a jump. */
 static void test_band_edges(void **state) {
   (void)state;
   gr_study_t study;
@@ -302,8 +302,9 @@ static void test_band_edges(void **state) {
      * the model's mode instead, the time response and the modal analysis agree to the sampling. */
     const double x_rel_model = (p->peak_to_peak / 2) / amplitude(&o, r[i] * o.wn / wn_model) - 1;
     print_message("  X: %.4e against %.4e (%.2e; %.2e against the model's mode); force amplitude %.4f N "
-                  "against %.4f N (%.2e)\n",
-                  p->peak_to_peak / 2, X, x_rel, x_rel_model, f_dyn, f_want, f_rel);
+                  "against %.4f N (%.2e); means %.1e, %.1e\n",
+                  p->peak_to_peak / 2, X, x_rel, x_rel_model, f_dyn, f_want, f_rel,
+                  p->mean / (o.b + o.Fm / o.k) - 1, l->mean / o.Fm - 1);
     assert_true(fabs(p->mean / (o.b + o.Fm / o.k) - 1) < 1e-6);
     assert_true(fabs(l->mean / o.Fm - 1) < 1e-6);
     assert_true(fabs(x_rel) < 5e-3);
