@@ -5,9 +5,9 @@
 # from a load-torque ripple A cos(W t) on the wheel, F_a = m_e r_b2 A / I2 (docs/validation.md section 2.6).
 # While the teeth stay in contact the oscillator is linear; they separate only in a band of speeds around
 # the mesh resonance, whose edges have a closed form. `gearrotor run` sweeps the speed across it: see the
-# report's "Tooth separation" figure, and data/gear_loads.csv. The same machine
-# without the analyses is tests/data/backlash-oscillator.yaml, which tests/validation/test_backlash_band.c
-# checks against the closed form (the test also checks that both files hold the same machine).
+# report's "Tooth separation" figure, and data/gear_loads.csv. tests/data/backlash-oscillator.yaml is the
+# same machine without the analyses; tests/validation/test_backlash_band.c checks it against the closed
+# form, and checks that both files hold the same machine.
 #
 # Everything that is not the oscillator is removed or pushed far away:
 # - spur gears, a constant mesh stiffness (no stiffness_harmonics) and no transmission_error: the mesh
