@@ -264,13 +264,17 @@ static int build_overrides(const map_args_t *a, overrides_t *ov) {
   }
   double from = 0, to = 0, step = 0;
   int rc = option_speeds(a, &study, &from, &to, &step);
+  /* An override replaces a key the file has; a study without analyses gets the whole section. */
+  const bool has_analyses = study.analyses.given;
   gr_study_free(&study);
   if (rc != 0)
     return rc;
-  if (!option_map_yaml(a, from, to, step, ov->yaml, sizeof ov->yaml))
-    return gr_cli_usage_error("map", "the map's options are too long (%zu bytes at most)", sizeof ov->yaml);
+  char list[sizeof ov->yaml - 16];
+  if (!option_map_yaml(a, from, to, step, list, sizeof list))
+    return gr_cli_usage_error("map", "the map's options are too long (%zu bytes at most)", sizeof list);
+  snprintf(ov->yaml, sizeof ov->yaml, has_analyses ? "%s" : "{maps: %s}", list);
   ov->opts[ov->n] = "gearrotor map's options:";
-  ov->set[ov->n++] = (gr_config_override_t){"analyses.maps", ov->yaml};
+  ov->set[ov->n++] = (gr_config_override_t){has_analyses ? "analyses.maps" : "analyses", ov->yaml};
   return 0;
 }
 

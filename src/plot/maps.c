@@ -240,7 +240,7 @@ static void kind_rgb(kind_t k, double rgb[3]) {
     double mix;
   } shades[K_COUNT] = {
       [K_P1] = {5, 0.40}, [K_P2] = {0, 0.55},    [K_P4] = {0, 0.85},     [K_PN] = {2, 0.65},
-      [K_QP] = {4, 0.80}, [K_CHAOS] = {1, 0.90}, [K_OTHER] = {-1, 0.20}, [K_FAILED] = {-1, 0.75}};
+      [K_QP] = {4, 0.55}, [K_CHAOS] = {1, 1.00}, [K_OTHER] = {-1, 0.20}, [K_FAILED] = {-1, 0.75}};
   double base[3] = {0, 0, 0};
   if (shades[k].palette >= 0)
     gr_plot_palette(shades[k].palette, base);

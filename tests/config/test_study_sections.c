@@ -38,6 +38,10 @@ static void analyses_variants_and_criteria_load(void **state) {
       "    - {name: backlash, param: meshes.mesh.backlash, from: 20 um, to: 60 um, step: 10 um}\n"
       "    - {name: list, values: [2500 rpm, 3100 rpm, 3400 rpm]}\n"
       "  snapshots: [3000 rpm, 6000 rpm]\n"
+      "  maps:\n"
+      "    - {name: te, param: meshes.mesh.backlash, values: [20 um, 60 um], lyapunov: true, method: "
+      "simulate,\n"
+      "       chunk: 3, speed: {from: 2000 rpm, to: 8000 rpm, step: 250 rpm}}\n"
       "variants:\n"
       "  - name: long-shaft\n"
       "    set: {shafts.driver.segments.0.length: 400 mm, shafts.driven.segments.0.length: 400 mm}\n"
@@ -69,6 +73,14 @@ static void analyses_variants_and_criteria_load(void **state) {
   assert_string_equal(a->sweeps[1].from_text, "20 um");
   assert_int_equal(a->n_snapshots, 2);
   assert_true(fabs(a->snapshots[1] - 6000 * RPM) < 1e-9);
+  assert_int_equal(a->n_maps, 1);
+  assert_string_equal(a->maps[0].rows.name, "te");
+  assert_string_equal(a->maps[0].rows.param, "meshes.mesh.backlash");
+  assert_int_equal(a->maps[0].rows.n_values, 2);
+  assert_string_equal(a->maps[0].rows.values_text[1], "60 um");
+  assert_true(a->maps[0].rows.lyapunov && a->maps[0].rows.simulate_only && a->maps[0].rows.chunk == 3);
+  assert_true(fabs(a->maps[0].speed_from - 2000 * RPM) < 1e-9);
+  assert_true(fabs(a->maps[0].speed_step - 250 * RPM) < 1e-9);
   assert_int_equal(study.n_variants, 1);
   assert_string_equal(study.variants[0].name, "long-shaft");
   assert_int_equal(study.variants[0].n_set, 2);
@@ -385,6 +397,38 @@ static void bad_sections_are_reported_with_their_key(void **state) {
       {"criteria:\n  - {kind: no_chaoss}\n", "no_chaos"},
       {"criteria:\n  - {kind: max_rms}\n", "max_rms needs a limit"},
       {"criteria:\n  - {kind: no_chaos, sweep: nothing}\n", "no sweep of this name"},
+      /* state maps: the rows follow the sweep rules of their key, the speed is the columns */
+      {"analyses:\n  maps:\n    - {name: m, param: speed, from: 1 rpm, to: 2 rpm, step: 1 rpm,\n"
+       "       speed: {from: 2000 rpm, to: 3000 rpm, step: 500 rpm}}\n",
+       "a map's rows are a study key other than the speed"},
+      {"analyses:\n  maps:\n    - {name: m, param: meshes.mesh.backlash, from: 20 um, to: 60 um, step: 10 "
+       "um}\n",
+       "analyses.maps[0].speed: missing required key 'speed'"},
+      {"analyses:\n  maps:\n    - {name: m, param: meshes.mesh.backlash, from: 20 um, to: 60 um, step: 10 "
+       "um,\n"
+       "       speed: {from: 2000 rpm, to: 3000 rpm}}\n",
+       "analyses.maps[0].speed"},
+      {"analyses:\n  maps:\n    - {name: m, param: meshes.mesh.backlash, from: -20 um, to: 60 um, step: 10 "
+       "um,\n"
+       "       speed: {from: 2000 rpm, to: 3000 rpm, step: 500 rpm}}\n",
+       "analyses.maps[0].from: -20 um"},
+      {"analyses:\n  maps:\n    - {name: m, param: meshes.mesh.backlash, from: 20 um, to: 60 um, step: 10 "
+       "um,\n"
+       "       speed: {from: 2000 rpm, to: 1000 rpm, step: 500 rpm}}\n",
+       "analyses.maps[0].speed.to"},
+      {"analyses:\n  maps:\n    - {name: m, param: meshes.mesh.backlash, from: 20 um, to: 60 um, step: 0.01 "
+       "um,\n"
+       "       speed: {from: 2000 rpm, to: 8000 rpm, step: 1 rpm}}\n",
+       "at most 100000 points in a map"},
+      {"analyses:\n  maps:\n    - {name: m, param: meshes.mesh.backlash, values: [20 um], continuation: "
+       "true,\n"
+       "       speed: {from: 2000 rpm, to: 3000 rpm, step: 500 rpm}}\n",
+       "continuation"},
+      {"analyses:\n  maps:\n    - {name: m, param: meshes.mesh.backlash, values: [20 um],\n"
+       "       speed: {from: 2000 rpm, to: 3000 rpm, step: 500 rpm}}\n"
+       "    - {name: m, param: drive.torque, values: [20 N*m],\n"
+       "       speed: {from: 2000 rpm, to: 3000 rpm, step: 500 rpm}}\n",
+       "a map of this name is already given"},
   };
   for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
     gr_study_t study;

@@ -2,6 +2,7 @@ gr_test(test_plot_figures SOURCES test_plot_figures.c plot_fixtures.c LIBS gr_pl
 gr_test(test_plot_engine SOURCES test_plot_engine.c LIBS gr_plot)
 gr_test(test_plot_layout SOURCES test_plot_layout.c plot_fixtures.c LIBS gr_plot)
 gr_test(test_plot_campbell SOURCES test_plot_campbell.c plot_fixtures.c LIBS gr_plot)
+gr_test(test_plot_maps SOURCES test_plot_maps.c plot_fixtures.c LIBS gr_plot)
 # these tests reach the module's internal header (ticks, binning, placement, resolved axes and boxes)
 foreach(t test_plot_engine test_plot_layout test_plot_campbell)
   target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/src/plot)
