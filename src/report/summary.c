@@ -61,6 +61,54 @@ static json_t *param_row(const char *group, const char *name, const char *value)
                    "study file");
 }
 
+/* "A at order o (phase p deg)" or "A at f Hz": a harmonic component as the study gives it. */
+static void harmonic_text(const gr_harmonic_t *h, const char *unit, char *buf, size_t len) {
+  if (h->order > 0)
+    snprintf(buf, len, "%.4g %s at order %.6g of its shaft, phase %.4g deg", h->amplitude, unit, h->order,
+             h->phase * 180 / GR_PI);
+  else
+    snprintf(buf, len, "%.4g %s at %.6g Hz, phase %.4g deg", h->amplitude, unit, h->frequency,
+             h->phase * 180 / GR_PI);
+}
+
+/* What forces the time responses beside the mesh stiffness and the unbalance: the transmission error,
+ * the torques and their ripple, the harmonic excitations at nodes (docs/model.md). */
+static void forcing_rows(const gr_system_t *s, json_t *params) {
+  char v[256], g[96], n[96];
+  for (size_t i = 0; i < s->n_meshes; ++i) {
+    const gr_mesh_t *me = &s->meshes[i];
+    snprintf(g, sizeof g, "mesh %s", me->name);
+    if (me->te_mean != 0) {
+      snprintf(v, sizeof v, "%.4g um", 1e6 * me->te_mean);
+      json_array_append_new(params, param_row(g, "transmission error, mean", v));
+    }
+    for (size_t k = 0; k < me->n_te; ++k) {
+      snprintf(n, sizeof n, "transmission error at %zu f_m", k + 1);
+      snprintf(v, sizeof v, "cos %.4g um, sin %.4g um", 1e6 * me->te_cos[k], 1e6 * me->te_sin[k]);
+      json_array_append_new(params, param_row(g, n, v));
+    }
+  }
+  const gr_torque_t *t[2] = {&s->drive, &s->load};
+  static const char *const who[2] = {"drive", "load"};
+  for (int w = 0; w < 2; ++w)
+    for (size_t k = 0; k < t[w]->n_harmonics; ++k) {
+      snprintf(g, sizeof g, "%s on %s", who[w], s->shafts[t[w]->shaft].name);
+      snprintf(n, sizeof n, "torque ripple %s%zu", who[w], k + 1);
+      harmonic_text(&t[w]->harmonics[k], "N*m", v, sizeof v);
+      json_array_append_new(params, param_row(g, n, v));
+    }
+  static const char *const dirs[6] = {"x", "y", "z", "theta_x", "theta_y", "theta_z"};
+  for (size_t i = 0; i < s->n_excitations; ++i) {
+    const gr_node_excitation_t *e = &s->excitations[i];
+    snprintf(g, sizeof g, "excitation %s", e->name);
+    snprintf(n, sizeof n, "%s at %s, %.4g mm",
+             e->direction >= 0 && e->direction < 6 ? dirs[e->direction] : "?", s->shafts[e->shaft].name,
+             1e3 * e->position);
+    harmonic_text(&e->harmonic, e->direction >= 3 ? "N*m" : "N", v, sizeof v);
+    json_array_append_new(params, param_row(g, n, v));
+  }
+}
+
 static json_t *model_json(const ctx_t *x) {
   const gr_system_t *s = &x->res->base.study.system;
   const gr_model_t *model = &x->res->base.model;
@@ -111,6 +159,7 @@ static json_t *model_json(const ctx_t *x) {
     snprintf(v, sizeof v, "%.3g um", 1e6 * s->meshes[i].backlash);
     json_array_append_new(params, param_row(g, "backlash (half)", v));
   }
+  forcing_rows(s, params);
   const gr_operating_t *op = &x->res->base.study.operating;
   snprintf(v, sizeof v, "%.0f rpm (range %.0f-%.0f rpm)", op->speed * GR_RPM_PER_RAD_S,
            op->speed_min * GR_RPM_PER_RAD_S, op->speed_max * GR_RPM_PER_RAD_S);
@@ -955,9 +1004,11 @@ static json_t *map_json(const ctx_t *x, const gr_study_case_t *c, const gr_study
   json_object_set_new(o, "name", json_string(spec->name));
   json_object_set_new(o, "param", json_string(spec->param));
   json_object_set_new(o, "unit", json_string(m->unit));
+  /* as a reader writes it: the study's ASCII "um" is a micrometre */
+  json_object_set_new(o, "unit_shown", json_string(!strcmp(m->unit, "um") ? "µm" : m->unit));
   json_object_set_new(o, "probe", json_string(m->n_rows ? m->rows[0].probe : spec->probe));
   json_object_set_new(o, "probe_unit", json_string(probe_unit));
-  json_object_set_new(o, "rms_unit", json_string(scale == 1e6 ? "um" : probe_unit));
+  json_object_set_new(o, "rms_unit", json_string(scale == 1e6 ? "µm" : probe_unit));
   json_object_set_new(o, "method", json_string(spec->simulate_only ? "simulate" : "auto"));
   json_object_set_new(o, "lyapunov", json_boolean(spec->lyapunov));
   json_object_set_new(o, "rows", json_integer((json_int_t)m->n_rows));

@@ -111,6 +111,8 @@ drive:
   shaft: driver
   position: 0 mm                # assumed: motor at the driver shaft's start
   torque: 50 N*m                # assumed: the paper gives no torque; load torque balances it through the ratio
+  harmonics: [{amplitude: 2 N*m, order: 2}]   # a small ripple: the ranks must agree on ripple forcing too,
+                                              # and the report lists it among the model's parameters
 
 operating:
   speed: 3000 rpm               # paper: a periodic state of its Table 3
