@@ -8,7 +8,7 @@
 # bench/bench_w6.sh at commit 906c005 on a 2-core AMD EPYC machine, load 1.3; all 9 points from shot orbits)
 study:
   name: paper-helix-angle
-  title: "Seed paper: helix angle 10 to 30 deg at 3000 rpm"
+  title: "Seed paper: helix angle 10 to 30 deg against speed, 20 um of transmission error (a state map)"
 
 materials:
   - name: steel
@@ -107,7 +107,11 @@ meshes:
       - {cos: -2.7198e6 N/m, sin: 5.8109e5 N/m}    # n = 3, 0.0072 k0
     backlash: 40 um             # paper: l_b, half the total backlash
     damping_ratio: 0.1          # paper: c_m = 0.1 of critical (2 zeta sqrt(k0 m_e))
-    # transmission_error: none, assumed 0: the paper writes e_m in the mesh deflection but gives no value.
+    transmission_error:         # assumed: the paper writes e_m in the mesh deflection but gives no value; 20 um of
+                                # first harmonic is the smallest amplitude of docs/paper-table3.md's TE map (0, 5,
+                                # 10, 15, 20 um) at which chaotic bands lie between periodic ones, as in the paper;
+                                # without it the system is period-1 at every speed, angle and damping
+      harmonics: [{cos: 20 um, sin: 0 um}]
     # center_distance: not stated, so it follows the helix angle (r_p = z m_n / (2 cos beta))
 
 drive:
@@ -152,11 +156,13 @@ render:
   frames: 24
 
 analyses:
-  sweeps:
+  maps:
     - name: helix
       param: gears.pinion.helix_angle,gears.wheel.helix_angle   # both gears: a mesh needs equal angles
       from: 10 deg              # paper: 10 to 30 deg
       to: 30 deg
-      step: 2.5 deg             # assumed
+      step: 5 deg               # assumed
+      speed: {from: 4000 rpm, to: 8000 rpm, step: 250 rpm}  # assumed: the upper part of the paper's range,
+                                # where the transmission error above opens the mesh
       revs: 100
       transient_revs: 200

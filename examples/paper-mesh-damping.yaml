@@ -107,7 +107,11 @@ meshes:
       - {cos: -2.7198e6 N/m, sin: 5.8109e5 N/m}    # n = 3, 0.0072 k0
     backlash: 40 um             # paper: l_b, half the total backlash
     damping_ratio: 0.1          # paper: c_m = 0.1 of critical (2 zeta sqrt(k0 m_e))
-    # transmission_error: none, assumed 0: the paper writes e_m in the mesh deflection but gives no value.
+    transmission_error:         # assumed: the paper writes e_m in the mesh deflection but gives no value; 20 um of
+                                # first harmonic is the smallest amplitude of docs/paper-table3.md's TE map (0, 5,
+                                # 10, 15, 20 um) at which chaotic bands lie between periodic ones, as in the paper;
+                                # without it the system is period-1 at every speed, angle and damping
+      harmonics: [{cos: 20 um, sin: 0 um}]
     center_distance: 143.664 mm # r_p1 + r_p2 = 63.851 + 79.813 mm, stated as a cross-check
 
 drive:
@@ -154,11 +158,18 @@ render:
 analyses:
   sweeps:
     - name: speed
-      from: 2000 rpm            # paper: the bifurcation range
-      to: 8000 rpm
-      step: 250 rpm                 # assumed: coarse enough for the comparison
+      from: 4000 rpm            # assumed: the upper part of the paper's range, where the transmission error opens
+      to: 8000 rpm              # the mesh (docs/paper-table3.md)
+      step: 250 rpm             # assumed: coarse enough for the comparison
       revs: 100                 # assumed: recorded revolutions per point
       transient_revs: 200       # assumed: enough for the lightly damped modes to settle
+  maps:
+    - name: damping
+      param: meshes.mesh.damping_ratio
+      values: [0.05, 0.1, 0.15, 0.2]   # paper: 0.1 and +50 % (0.15); assumed: 0.05 and 0.2 either side
+      speed: {from: 4000 rpm, to: 8000 rpm, step: 250 rpm}
+      revs: 100
+      transient_revs: 200
 
 variants:
   - name: damping-plus-50       # paper: c_m increased by 50 %

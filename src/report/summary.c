@@ -1189,7 +1189,6 @@ static json_t *variant_json(const ctx_t *x, const gr_study_case_t *v) {
   json_object_set_new(o, "frf", frf_json(x, v));
   json_object_set_new(o, "ucs", ucs_json(x, v));
   json_object_set_new(o, "sweeps", sweeps_json(x, v));
-  json_object_set_new(o, "maps", maps_json(x, v));
   json_object_set_new(o, "comparison", comparison_json(base, v));
   return o;
 }

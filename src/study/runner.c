@@ -937,7 +937,9 @@ static gr_status case_compute(runner_t *r, gr_study_case_t *c, gr_error_t *err) 
   c->n_sweeps = c->study.analyses.n_sweeps;
   for (size_t i = 0; st == GR_OK && i < c->n_sweeps; ++i)
     st = case_sweep(r, c, i, err);
-  c->n_maps = c->study.analyses.n_maps;
+  /* Maps run on the base case only: a map already spans a second key, and a variant's map would be
+   * that many points again with no figure to compare it in. */
+  c->n_maps = c->variant ? 0 : c->study.analyses.n_maps;
   for (size_t i = 0; st == GR_OK && i < c->n_maps; ++i)
     st = case_map(r, c, i, err);
   return st;
