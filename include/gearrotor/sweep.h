@@ -195,6 +195,12 @@ double gr_forcing_period_revs(const gr_system_t *sys, const gr_model_t *model);
  * joins with b revolutions. 0 when the forcing is not periodic at that speed. */
 double gr_forcing_period_revs_at(const gr_system_t *sys, const gr_model_t *model, double speed);
 
+/* Driver revolutions between stroboscopic samples at driver speed `speed` (rad/s): the period with
+ * the fixed frequencies where they are commensurate there (gr_forcing_period_revs_at), else the period
+ * without them (gr_forcing_period_revs), which a sweep point then does not strobe at (its sections are
+ * the probe's maxima). What snapshots and a sweep's header use, so that they agree with the points. */
+double gr_forcing_strobe_revs(const gr_system_t *sys, const gr_model_t *model, double speed);
+
 /* The true least period, for periodic orbits: 1 / gcd(mesh orders) revolution (1/z1: one mesh period)
  * when no unbalance acts, else gr_forcing_period_revs (sweeps keep that one: one sample a revolution). */
 double gr_forcing_least_period_revs(const gr_system_t *sys, const gr_model_t *model);

@@ -210,7 +210,7 @@ gr_status gr_figures_snapshot(const gr_system_t *sys, const gr_model_t *model, c
   x = v = NULL;
   if (st == GR_OK) {
     /* one point per least common forcing period, over the whole record */
-    const double period = gr_forcing_period_revs(sys, model);
+    const double period = gr_forcing_strobe_revs(sys, model, speed);
     const size_t stride = (size_t)llround(period * spr), n = (sim->n_samples - 1) / stride + 1;
     x = gr_calloc(n, sizeof *x, err);
     v = gr_calloc(n, sizeof *v, err);

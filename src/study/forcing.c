@@ -236,3 +236,8 @@ size_t gr_forcing_frequencies(const gr_system_t *sys, const gr_model_t *model, d
   }
   return n;
 }
+
+double gr_forcing_strobe_revs(const gr_system_t *sys, const gr_model_t *model, double speed) {
+  const double at = gr_forcing_period_revs_at(sys, model, speed);
+  return at > 0 ? at : gr_forcing_period_revs(sys, model);
+}

@@ -831,7 +831,7 @@ static void compare_sweeps(const runner_t *r, const gr_study_case_t *base, gr_st
  * against 1 % of the probe's peak-to-peak as the sweeps do. */
 static void snapshot_label(const gr_study_case_t *c, gr_study_snapshot_t *s) {
   const gr_simulation_t *sim = &s->sim;
-  const double period = gr_forcing_period_revs(&c->study.system, &c->model);
+  const double period = gr_forcing_strobe_revs(&c->study.system, &c->model, s->speed);
   const size_t stride = (size_t)llround(period * s->samples_per_rev), n = (sim->n_samples - 1) / stride + 1;
   double *x = malloc(n * sizeof *x);
   if (!x)
@@ -860,7 +860,7 @@ static void snapshot_label(const gr_study_case_t *c, gr_study_snapshot_t *s) {
 static gr_status snapshot_record(const gr_study_case_t *c, const gr_simulate_request_t *req,
                                  const char *probe, gr_study_snapshot_t *s, gr_error_t *err) {
   const gr_system_t *sys = &c->study.system;
-  const double period = gr_forcing_period_revs(sys, &c->model);
+  const double period = gr_forcing_strobe_revs(sys, &c->model, s->speed);
   bool taken = false;
   if (gr_forcing_is_periodic(sys, &c->model) && sys->n_meshes > 0) {
     gr_sweep_request_t sw = gr_sweep_request_default(&c->study, s->speed, s->speed, 1);

@@ -678,7 +678,7 @@ static gr_status run_chunk(sweep_job_t *job, size_t j, gr_error_t *err) {
       }
     }
     if (k == first)
-      info->period_revs = gr_forcing_period_revs(&c.study->system, c.model);
+      info->period_revs = gr_forcing_strobe_revs(&c.study->system, c.model, pt->speed);
     st = run_point(&c, req, job->lay.bins, &s, pt, err);
     name_failed_point(job, pt);
     if (st == GR_OK && k == first && c.n_probes) {

@@ -331,6 +331,10 @@ static void test_sweep_sections_with_fixed_frequency(void **state) {
   assert_int_equal(sw.points[0].status, GR_OK);
   assert_int_equal(sw.points[0].section, GR_SECTION_STROBE);
   assert_true(sw.points[0].section_period_revs == 2.0);
+  /* the sweep's header says what its first point strobes at, not the period without the 75 Hz (1) */
+  assert_true(sw.strobe_period_revs == 2.0);
+  assert_true(gr_forcing_strobe_revs(&study.system, &model, 3100 * RPM) ==
+              gr_forcing_period_revs(&study.system, &model));
   assert_false(sw.points[0].from_orbit); /* shooting refused the fixed frequency: simulated */
   /* The spectrum names the 75 Hz line after the excitation. */
   bool named = false;
