@@ -452,6 +452,46 @@ static void response_findings(const json_t *summary, json_t *out) {
   json_array_append_new(out, json_string(l.text));
 }
 
+/* "State map te (driver speed x KEY, 65 points): 64 period-1, 1 chaotic; the first chaotic point at
+ * KEY = 10 um, 8000 rpm; the teeth separate at 51 points." The lowest row first: the value of the second
+ * key where the motion stops being periodic is what a reviewer looks for. */
+static void map_findings(const json_t *m, json_t *out) {
+  line_t l = {.len = 0};
+  const char *unit = str(m, "unit_shown");
+  put(&l, "State map %s (driver speed × %s, %.0f points): ", str(m, "name"), str(m, "param"),
+      num(m, "points"));
+  size_t i;
+  const json_t *c;
+  json_array_foreach(json_object_get(m, "counts"), i, c) {
+    put(&l, "%s%.0f %s", i ? ", " : "", num(c, "points"), str(c, "state"));
+  }
+  static const char *const kinds[2] = {"chaotic", "quasi-periodic"};
+  const json_t *speeds = json_object_get(m, "speeds_rpm");
+  for (int k = 0; k < 2; ++k) {
+    const json_t *row;
+    bool found = false;
+    json_array_foreach(json_object_get(m, "grid"), i, row) {
+      size_t j;
+      const json_t *st;
+      json_array_foreach(json_object_get(row, "states"), j, st) {
+        if (strcmp(json_string_value(st) ? json_string_value(st) : "", kinds[k]))
+          continue;
+        put(&l, "; the first %s point at %s = %.4g%s%s, %.0f rpm", kinds[k], str(m, "param"),
+            num(row, "value"), unit[0] ? " " : "", unit, json_number_value(json_array_get(speeds, j)));
+        found = true;
+        break;
+      }
+      if (found)
+        break;
+    }
+  }
+  const double apart = num(m, "separating_points");
+  if (apart > 0)
+    put(&l, "; the teeth separate at %.0f points", apart);
+  put(&l, ".");
+  json_array_append_new(out, json_string(l.text));
+}
+
 json_t *gr__report_findings(const json_t *summary) {
   json_t *out = json_array();
   size_t i;
@@ -467,6 +507,9 @@ json_t *gr__report_findings(const json_t *summary) {
   response_findings(summary, out);
   json_array_foreach(json_object_get(summary, "sweeps"), i, o) {
     sweep_findings(o, out);
+  }
+  json_array_foreach(json_object_get(summary, "maps"), i, o) {
+    map_findings(o, out);
   }
   json_array_foreach(json_object_get(summary, "variants"), i, o) {
     variant_findings(o, out);

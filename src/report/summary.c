@@ -1021,7 +1021,7 @@ static json_t *map_json(const ctx_t *x, const gr_study_case_t *c, const gr_study
   for (size_t k = 0; k < m->n_speeds; ++k)
     json_array_append_new(speeds, json_real(m->speeds[k] * GR_RPM_PER_RAD_S));
   /* points of each state, as the figure's legend names them */
-  size_t n_state[8] = {0}, from_orbit = 0, failed = 0;
+  size_t n_state[8] = {0}, from_orbit = 0, failed = 0, separating = 0;
   static const char *const names[8] = {"period-1",       "period-2", "period-4",     "period-N, other",
                                        "quasi-periodic", "chaotic",  "undetermined", "failed"};
   for (size_t r = 0; r < m->n_rows; ++r) {
@@ -1039,6 +1039,8 @@ static json_t *map_json(const ctx_t *x, const gr_study_case_t *c, const gr_study
       json_array_append_new(lambda, num(ok ? p->lambda1 : NAN));
       from_orbit += p->from_orbit;
       row_failed += !ok;
+      separating += ok && p->n_mesh_loads &&
+                    p->mesh_loads[0].separation_fraction + p->mesh_loads[0].back_flank_fraction > 0;
       if (ok)
         rms_max = fmax(rms_max, p->rms * scale);
       const size_t kind = !ok                                   ? 7
@@ -1068,6 +1070,7 @@ static json_t *map_json(const ctx_t *x, const gr_study_case_t *c, const gr_study
   json_object_set_new(o, "counts", counts);
   json_object_set_new(o, "points_from_orbit", json_integer((json_int_t)from_orbit));
   json_object_set_new(o, "failed_points", json_integer((json_int_t)failed));
+  json_object_set_new(o, "separating_points", json_integer((json_int_t)separating));
   json_object_set_new(o, "table", table);
   json_object_set_new(o, "grid", grid);
   return o;

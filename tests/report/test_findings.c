@@ -201,6 +201,31 @@ static void test_response_finding(void **state) {
   json_decref(s);
 }
 
+/* A state map: its counts, the lowest row where chaos and quasi-periodic motion first appear, and how
+ * often the teeth separate. */
+static void test_map_finding(void **state) {
+  (void)state;
+  json_t *s =
+      json_pack("{s:[{s:s, s:s, s:s, s:f, s:[f, f, f], s:[{s:s, s:f}, {s:s, s:f}, {s:s, s:f}], s:f, "
+                "s:[{s:f, s:[s, s, s]}, {s:f, s:[s, s, s]}]}]}",
+                "maps", "name", "te", "param", "meshes.mesh.transmission_error.harmonics.0.cos", "unit_shown",
+                "µm", "points", 6.0, "speeds_rpm", 2000.0, 5000.0, 8000.0, "counts", "state", "period-1",
+                "points", 4.0, "state", "quasi-periodic", "points", 1.0, "state", "chaotic", "points", 1.0,
+                "separating_points", 3.0, "grid", "value", 0.0, "states", "period-1", "period-1", "period-1",
+                "value", 10.0, "states", "period-1", "quasi-periodic", "chaotic");
+  json_t *f = gr__report_findings(s);
+  assert_int_equal(json_array_size(f), 1);
+  assert_string_equal(
+      finding(f, 0),
+      "State map te (driver speed × meshes.mesh.transmission_error.harmonics.0.cos, 6 points): "
+      "4 period-1, 1 quasi-periodic, 1 chaotic; the first chaotic point at "
+      "meshes.mesh.transmission_error.harmonics.0.cos = 10 µm, 8000 rpm; the first "
+      "quasi-periodic point at meshes.mesh.transmission_error.harmonics.0.cos = 10 µm, 5000 rpm; "
+      "the teeth separate at 3 points.");
+  json_decref(f);
+  json_decref(s);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_single_band_reads_throughout),
@@ -211,6 +236,7 @@ int main(void) {
       cmocka_unit_test(test_variant_of_one_band_with_shifts),
       cmocka_unit_test(test_failed_criteria_and_critical_speeds_named),
       cmocka_unit_test(test_no_campbell_said),
+      cmocka_unit_test(test_map_finding),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
