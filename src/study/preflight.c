@@ -169,6 +169,29 @@ static gr_status case_memory(const gr_study_t *study, const gr_variant_t *var, s
       per_worker += gr_model_build_bytes(point_dof, study->solver.reduction != GR_REDUCTION_NONE);
     integrator = fmax(integrator, per_worker);
   }
+  /* State maps (the base case's only): every point keeps its scalars; a row's Poincare samples and
+   * waterfall rows live until the row ends; each row builds its own model. */
+  for (size_t i = 0; !var && i < a->n_maps; ++i) {
+    const gr_map_spec_t *m = &a->maps[i];
+    const double revs = m->rows.revs > 0 ? m->rows.revs : study->simulate.revs,
+                 speeds = floor((m->speed_to - m->speed_from) / m->speed_step + 1e-9) + 1,
+                 np = speeds * (double)sweep_points(&m->rows);
+    points_memory += np * (double)sizeof(gr_sweep_point_t) + speeds * (2 * 8 * revs + WATERFALL_BYTES);
+    const double nm = fmin((double)sys->n_meshes, GR_SWEEP_MAX_MESHES),
+                 nb = fmin((double)sys->n_bearings, GR_SWEEP_MAX_BEARINGS);
+    record = fmax(record, (revs * spr + 1) * (PROBES_RECORDED + 2 * (nm + nb)) * 8);
+    *points += (size_t)np;
+    size_t row_dof = n;
+    gr_status st = sweep_model_dof(sys, var, &m->rows, n, &row_dof, err);
+    if (st != GR_OK)
+      return st;
+    const double coords = study->solver.reduction == GR_REDUCTION_NONE
+                              ? (double)row_dof
+                              : fmin((double)row_dof, boundary + REDUCED_MODES);
+    integrator =
+        fmax(integrator, INTEGRATOR_MATRICES * coords * coords * sizeof(double) +
+                             gr_model_build_bytes(row_dof, study->solver.reduction != GR_REDUCTION_NONE));
+  }
   /* The unbalance response, after the modes (counted in their stage): one complex dynamic stiffness
    * factored in place, and the response kept for the report: per speed, probe and shaft a complex
    * amplitude, the orbit's semi-axes and sense, and per speed and probe the combined values. */
@@ -181,7 +204,9 @@ static gr_status case_memory(const gr_study_t *study, const gr_variant_t *var, s
     response = ns * ((double)sys->n_shafts * np * (16 + 8 + 8 + 1) + np * 16 + 8);
     out->modes = fmax(out->modes, model + shapes + 2 * n2 + response);
   }
-  out->sweeps = a->n_sweeps ? model + shapes + response + points_memory + workers * (record + integrator) : 0;
+  out->sweeps = a->n_sweeps || (!var && a->n_maps)
+                    ? model + shapes + response + points_memory + workers * (record + integrator)
+                    : 0;
   out->kept = model + shapes + response + points_memory;
   return GR_OK;
 }
