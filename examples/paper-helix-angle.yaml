@@ -4,8 +4,11 @@
 # The coarse mesh (100 mm elements, 60 DOF; its modes above 12 kHz are 17 % off, docs/paper-table3.md)
 # stays for exploration: --set shafts.driver.element_length=100mm --set shafts.driven.element_length=100mm
 # Every value the paper does not state is marked "assumed" with the reason beside it.
-# Run: gearrotor run examples/paper-helix-angle.yaml -o out --jobs 2   (5.4 s wall, 6.5 s CPU, measured by
-# bench/bench_w6.sh at commit 906c005 on a 2-core AMD EPYC machine, load 1.3; all 9 points from shot orbits)
+# The paper's helix-angle claim is about chaos across speed, so this is a state map: helix angle 10 to 30 deg
+# against 4000-8000 rpm (docs/state-maps.md), with an assumed transmission error (the meshes section says why).
+# Run: gearrotor run examples/paper-helix-angle.yaml -o out --jobs 2   (249 s wall, 353 s CPU on a 2-core AMD
+# EPYC machine at commit 0410b10; 37 of the 85 points from shot orbits, the chaotic ones simulated).
+# docs/paper-table3.md ("The paper's route") gives what the map shows against the paper's claim.
 study:
   name: paper-helix-angle
   title: "Seed paper: helix angle 10 to 30 deg against speed, 20 um of transmission error (a state map)"

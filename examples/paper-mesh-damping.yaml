@@ -1,11 +1,14 @@
-# The seed paper's mesh-damping study (+50 %%, its claim: chaotic intervals -30 %%), on the fine model of examples/seed-baseline.yaml:
+# The seed paper's mesh-damping study (+50 %, its claim: chaotic intervals -30 %), on the fine model of examples/seed-baseline.yaml:
 # 25 mm elements (156 DOF), integrated on its reduced (Craig-Bampton) model (solver.reduction: auto, 74
 # coordinates) by the paper's RK4 at 2.5e-6 s, inside that model's stability limit of 2.94e-6 s.
 # The coarse mesh (100 mm elements, 60 DOF; its modes above 12 kHz are 17 % off, docs/paper-table3.md)
 # stays for exploration: --set shafts.driver.element_length=100mm --set shafts.driven.element_length=100mm
 # Every value the paper does not state is marked "assumed" with the reason beside it.
-# Run: gearrotor run examples/paper-mesh-damping.yaml -o out --jobs 2   (10.2 s wall, 18.9 s CPU, measured by
-# bench/bench_w6.sh at commit 906c005 on a 2-core AMD EPYC machine, load 1.2-1.3; all 50 points from shot orbits)
+# The claim is about chaotic widths, so the study assumes a transmission error (the meshes section says why):
+# without one the machine is period-1 at every speed and damping. Beside the base-against-variant sweep it maps
+# speed against the damping ratio (docs/state-maps.md); docs/paper-table3.md ("The paper's route") compares.
+# Run: gearrotor run examples/paper-mesh-damping.yaml -o out --jobs 2   (319 s wall, 404 s CPU on a 2-core AMD
+# EPYC machine at commit 0410b10; the chaotic points are simulated, the others come from shot orbits).
 study:
   name: paper-mesh-damping
   title: "Seed paper: mesh damping +50 % (0.1 -> 0.15 of critical)"
