@@ -7,8 +7,9 @@
 # The claim is about chaotic widths, so the study assumes a transmission error (the meshes section says why):
 # without one the machine is period-1 at every speed and damping. Beside the base-against-variant sweep it maps
 # speed against the damping ratio (docs/state-maps.md); docs/paper-table3.md ("The paper's route") compares.
-# Run: gearrotor run examples/paper-mesh-damping.yaml -o out --jobs 2   (319 s wall, 404 s CPU on a 2-core AMD
-# EPYC machine at commit 0410b10; the chaotic points are simulated, the others come from shot orbits).
+# Run: gearrotor run examples/paper-mesh-damping.yaml -o out --jobs 2   (about 6 min on a 2-core AMD EPYC
+# machine: 319 s wall, 404 s CPU at commit 0410b10 with the sweep from 4000 rpm; the 8 points below it, added
+# since, are period-1 and come from shot orbits).
 study:
   name: paper-mesh-damping
   title: "Seed paper: mesh damping +50 % (0.1 -> 0.15 of critical)"
@@ -161,8 +162,8 @@ render:
 analyses:
   sweeps:
     - name: speed
-      from: 4000 rpm            # assumed: the upper part of the paper's range, where the transmission error opens
-      to: 8000 rpm              # the mesh (docs/paper-table3.md)
+      from: 2000 rpm            # paper: the bifurcation range (the criteria judge all of it)
+      to: 8000 rpm
       step: 250 rpm             # assumed: coarse enough for the comparison
       revs: 100                 # assumed: recorded revolutions per point
       transient_revs: 200       # assumed: enough for the lightly damped modes to settle
