@@ -69,6 +69,13 @@ typedef struct {
   double seconds;
 } gr_criterion_result_t;
 
+/* A sweep criterion judges [from, to] from the points it finds there, so a speed sweep that covers
+ * only part of the range would let the rest pass unseen. When the sweep's first or last speed lies more
+ * than half a step (its smallest spacing) inside the range, the result fails and its detail says which
+ * speeds were judged; otherwise it is left as it is. */
+void gr_criterion_require_coverage(const gr_sweep_t *sweep, double from, double to,
+                                   gr_criterion_result_t *out);
+
 /* No chaos in [from, to]: fails when a point labelled chaotic lies in the range. value: the width of
  * the chaotic bands inside the range, rad/s: each band (a run of consecutive chaotic points) spans
  * [first - step/2, last + step/2] (width last - first + step), clipped to the range. step is the

@@ -195,6 +195,31 @@ static gr_status open_range(const gr_sweep_t *sweep, gr_criterion_kind kind, con
   return st;
 }
 
+void gr_criterion_require_coverage(const gr_sweep_t *sweep, double from, double to,
+                                   gr_criterion_result_t *out) {
+  if (!sweep->n_points)
+    return; /* start_result has said that there is nothing to check */
+  double lo = INFINITY, hi = -INFINITY, step = INFINITY;
+  for (size_t i = 0; i < sweep->n_points; ++i) {
+    lo = fmin(lo, sweep->points[i].speed);
+    hi = fmax(hi, sweep->points[i].speed);
+    if (i && sweep->points[i].speed != sweep->points[i - 1].speed)
+      step = fmin(step, fabs(sweep->points[i].speed - sweep->points[i - 1].speed));
+  }
+  const double half = isfinite(step) ? 0.5 * step : 0;
+  if (lo <= from + half + 1e-9 * fabs(from) && hi >= to - half - 1e-9 * fabs(to))
+    return;
+  char range[64], cover[64];
+  fmt_range(range, sizeof range, from, to);
+  fmt_range(cover, sizeof cover, lo, hi);
+  out->passed = false;
+  const size_t used = strlen(out->detail);
+  if (used + 1 < sizeof out->detail)
+    snprintf(out->detail + used, sizeof out->detail - used,
+             "%sthe sweep covers only %s of %s: the rest of the range is not judged, so this cannot pass",
+             used ? "; " : "", cover, range);
+}
+
 /* ---- no_chaos ---- */
 
 static bool chaotic(const gr_sweep_point_t *p) {

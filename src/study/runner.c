@@ -767,6 +767,8 @@ static gr_status case_criteria(gr_study_case_t *c, gr_error_t *err) {
     default:
       break;
     }
+    if (st == GR_OK && sw->speed && cr->kind != GR_CRITERION_NO_PERIOD_DOUBLING)
+      gr_criterion_require_coverage(&sw->sweep, cr->from, cr->to, &out);
     out.seconds = sw->seconds + (gr_monotonic_seconds() - t_eval);
     if (st == GR_OK)
       st = push_result(c, &out, err);

@@ -165,4 +165,4 @@ variants:
     set: {shafts.driver.segments.0.length: 400 mm}
 
 criteria:
-  - {kind: no_chaos}
+  - {kind: no_chaos, from: 2000 rpm, to: 3500 rpm}   # the speed sweep's span: a criterion fails where its sweep does not reach

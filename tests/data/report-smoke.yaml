@@ -160,9 +160,9 @@ variants:
     set: {shafts.driver.segments.0.length: 400 mm}
 
 criteria:
-  - {kind: no_chaos}
-  - {kind: max_rms, limit: 1 um}
-  - {kind: no_contact_loss}
+  - {kind: no_chaos, from: 2500 rpm, to: 3000 rpm}    # the speed sweep's span: a sweep criterion fails
+  - {kind: max_rms, limit: 1 um, from: 2500 rpm, to: 3000 rpm}   # where its sweep does not reach
+  - {kind: no_contact_loss, from: 2500 rpm, to: 3000 rpm}
   - {kind: separation_margin}
   - {kind: max_unbalance_response, probe: pinion.x, limit: 5 mm}       # passes: far above the response
   - {kind: max_unbalance_response, limit: 20 um, from: 2000 rpm}       # fails: the 1X peak near 8660 rpm

@@ -53,6 +53,32 @@ static void assert_contains(const char *text, const char *part) {
     fail_msg("'%s' not in '%s'", part, text);
 }
 
+/* A speed sweep that covers only part of a criterion's range fails it and says what was judged; one
+ * that reaches each end within half a step leaves the result alone. */
+static void test_partial_coverage_fails(void **state) {
+  (void)state;
+  gr_sweep_point_t pts[17];
+  gr_sweep_t sw;
+  make_sweep(&sw, pts, 17, 4000, 250, false, "mesh.dte", "m");
+  gr_criterion_result_t out;
+  gr_error_t err;
+  gr_error_init(&err);
+  assert_int_equal(gr_criterion_no_chaos(&sw, 2000 * RPM, 8000 * RPM, 0, &out, &err), GR_OK);
+  assert_true(out.passed); /* no chaotic point among the ones it has */
+  gr_criterion_require_coverage(&sw, 2000 * RPM, 8000 * RPM, &out);
+  assert_false(out.passed);
+  assert_contains(out.detail, "the sweep covers only 4000-8000 rpm of 2000-8000 rpm");
+  /* 4000-8000 judged over 3900-8100: within half a step at both ends, nothing changes */
+  assert_int_equal(gr_criterion_no_chaos(&sw, 3900 * RPM, 8100 * RPM, 0, &out, &err), GR_OK);
+  gr_criterion_require_coverage(&sw, 3900 * RPM, 8100 * RPM, &out);
+  assert_true(out.passed);
+  assert_null(strstr(out.detail, "covers only"));
+  /* the top missing: 4000-8000 judged up to 8500 */
+  assert_int_equal(gr_criterion_no_chaos(&sw, 4000 * RPM, 8500 * RPM, 0, &out, &err), GR_OK);
+  gr_criterion_require_coverage(&sw, 4000 * RPM, 8500 * RPM, &out);
+  assert_false(out.passed);
+}
+
 static void test_no_chaos_band_inside(void **state) {
   (void)state;
   gr_sweep_point_t pts[21];
@@ -561,6 +587,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_max_unbalance_response),
       cmocka_unit_test(test_api617_limit),
+      cmocka_unit_test(test_partial_coverage_fails),
       cmocka_unit_test(test_no_chaos_band_inside),
       cmocka_unit_test(test_no_chaos_outside_range_and_undetermined),
       cmocka_unit_test(test_no_chaos_width_clipped),
