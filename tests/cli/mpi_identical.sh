@@ -51,5 +51,5 @@ PY
 done
 [ -f "$work/mpi/$name/data/map-torque.csv" ] || fail "no state map data"
 grep -q '"torque ripple drive1"' "$work/one/$name/summary.json" || fail "the drive's ripple is not in the model's parameters"
-grep -q '2 N\*m at order 2 of its shaft' "$work/one/$name/index.html" || fail "the report does not list the drive's ripple"
+grep -q '2 N\*m at order 40 of its shaft' "$work/one/$name/index.html" || fail "the report does not list the drive's ripple"
 echo "identical: $files summary.json (1 worker, 2 threads, 2 MPI ranks)"

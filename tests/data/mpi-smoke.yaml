@@ -111,8 +111,9 @@ drive:
   shaft: driver
   position: 0 mm                # assumed: motor at the driver shaft's start
   torque: 50 N*m                # assumed: the paper gives no torque; load torque balances it through the ratio
-  harmonics: [{amplitude: 2 N*m, order: 2}]   # a small ripple: the ranks must agree on ripple forcing too,
-                                              # and the report lists it among the model's parameters
+  harmonics: [{amplitude: 2 N*m, order: 40}]  # a small ripple at the mesh order (the least period stays one
+                                              # mesh period, so the shot orbits cost what they did): the ranks
+                                              # must agree on ripple forcing too, and the report lists it
 
 operating:
   speed: 3000 rpm               # paper: a periodic state of its Table 3
