@@ -157,9 +157,10 @@ analyses:
     - {name: clearance, param: bearings.driver-left.clearance, values: [5 um, 20 um], revs: 3,
        transient_revs: 3, method: simulate, chunk: 1}
   maps:
-    # One-point chunks, so that the ranks share each row (rank 0 reports 3000 rpm second).
+    # One-point chunks, so that the ranks share each row (rank 0 reports 3000 rpm second); simulated, as
+    # the speed sweep already takes the shooting path across the ranks.
     - {name: torque, param: drive.torque, values: [30 N*m, 60 N*m], revs: 3, transient_revs: 3, chunk: 1,
-       speed: {from: 2000 rpm, to: 3500 rpm, step: 500 rpm}}
+       method: simulate, speed: {from: 2000 rpm, to: 3500 rpm, step: 500 rpm}}
 
 variants:
   - name: long-shaft

@@ -1,9 +1,9 @@
 /* State maps (study.h gr_study_map_run, docs/state-maps.md) on tests/data/mpi-smoke.yaml's 2 x 4 map of
- * drive torque against speed (the seed pair on 100 mm elements, short records): a map is nothing but its
- * rows, so every point equals the point of a speed sweep of the study loaded with the row's value, bit
- * for bit; the numbers do not depend on the threads; the journal gives the same map back; and the
- * static part of the mesh deflection follows the torque (k x = F). The MPI ranks are checked end to end
- * by tests/cli/mpi_identical.sh. */
+ * drive torque against speed (the seed pair on 100 mm elements, short simulated records): a map is nothing
+ * but its rows, so every point equals the point of a speed sweep of the study loaded with the row's value,
+ * bit for bit; the numbers do not depend on the threads; the journal gives the same map back; and the static
+ * part of the mesh deflection follows the torque (k x = F). The MPI ranks are checked end to end by
+ * tests/cli/mpi_identical.sh. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -77,6 +77,7 @@ static void test_map_is_its_rows(void **state) {
     req.revs = spec->rows.revs;
     req.transient_revs = spec->rows.transient_revs;
     req.chunk_size = (size_t)spec->rows.chunk;
+    req.method = spec->rows.simulate_only ? GR_SWEEP_METHOD_SIMULATE : GR_SWEEP_METHOD_AUTO;
     gr_sweep_t sw;
     assert_int_equal(gr_sweep_run(&row_study, &row_model, NULL, &req, NULL, NULL, &sw, &err), GR_OK);
     assert_int_equal(sw.n_points, m.n_speeds);
