@@ -101,6 +101,10 @@ typedef struct {
 
 /* A request from the study's solver and simulate sections, sweeping from..to with step. */
 gr_sweep_request_t gr_sweep_request_default(const gr_study_t *study, double from, double to, double step);
+/* The same with what a study's sweep spec (a sweep, or a map's rows) sets per point: its revs,
+ * transient_revs, probe, lyapunov (lambda1 over 40 revolutions), method and chunk. */
+gr_sweep_request_t gr_sweep_request_from_spec(const gr_study_t *study, const gr_sweep_spec_t *spec,
+                                              double from, double to, double step);
 
 #define GR_SWEEP_PEAKS 4
 

@@ -386,21 +386,22 @@ static const gr__keydef test_eccentricity_item =
     NUM("unbalance", GR_Q_LENGTH, GR__LO_GE, 0.0, 0.0, "must be >= 0: an eccentricity (e.g. 3 um)", BY_CODE);
 /* from, to and step are kept as written: a speed sweep converts them, another key's schema does at
  * each point (parse_sweep_spec). */
+/* What a sweep and a map's rows share after their name and param: the values and each point's run. */
+#define SWEEP_POINT_KEYS                                                                                     \
+  TEXT("from", 0, AT(gr_sweep_spec_t, from_text)), TEXT("to", 0, AT(gr_sweep_spec_t, to_text)),              \
+      TEXT("step", 0, AT(gr_sweep_spec_t, step_text)), KIND("values", GR__K_LIST, 0),                        \
+      REVS("revs", GR__LO_GT, "must be > 0 and <= 1e6", AT(gr_sweep_spec_t, revs)),                          \
+      REVS("transient_revs", GR__LO_GE, "must be >= 0 and <= 1e6", AT(gr_sweep_spec_t, transient_revs)),     \
+      TEXT("probe", 0, AT(gr_sweep_spec_t, probe), SRC_AT(gr_sweep_spec_t, probe_src)),                      \
+      BOOL("lyapunov", 0, AT(gr_sweep_spec_t, lyapunov)),                                                    \
+      ENUM("method", 0, sweep_method_names, AT(gr_sweep_spec_t, simulate_only)), /* simulate: true */        \
+      INT("chunk", 0, 1, 100000, "must be >= 1 and <= 100000", AT(gr_sweep_spec_t, chunk))
 static const gr__keydef sweep_keys[] = {
     NAME("name", GR__REQ, AT(gr_sweep_spec_t, name)),
     TEXT("param", 0, AT(gr_sweep_spec_t, param), DEFAULT_TEXT("speed")),
-    TEXT("from", 0, AT(gr_sweep_spec_t, from_text)),
-    TEXT("to", 0, AT(gr_sweep_spec_t, to_text)),
-    TEXT("step", 0, AT(gr_sweep_spec_t, step_text)),
-    KIND("values", GR__K_LIST, 0),
-    REVS("revs", GR__LO_GT, "must be > 0 and <= 1e6", AT(gr_sweep_spec_t, revs)),
-    REVS("transient_revs", GR__LO_GE, "must be >= 0 and <= 1e6", AT(gr_sweep_spec_t, transient_revs)),
-    TEXT("probe", 0, AT(gr_sweep_spec_t, probe), SRC_AT(gr_sweep_spec_t, probe_src)),
-    BOOL("lyapunov", 0, AT(gr_sweep_spec_t, lyapunov)),
+    SWEEP_POINT_KEYS,
     BOOL("continuation", 0, AT(gr_sweep_spec_t, continuation)),
-    ENUM("method", 0, sweep_method_names, AT(gr_sweep_spec_t, simulate_only)), /* simulate: true */
     INT("periods", 0, 1, 64, "must be >= 1 and <= 64", AT(gr_sweep_spec_t, continuation_periods), DEFAULT(1)),
-    INT("chunk", 0, 1, 100000, "must be >= 1 and <= 100000", AT(gr_sweep_spec_t, chunk)),
 };
 static const gr__keydef sweep_speed_item = POSITIVE("from", GR_Q_ANGULAR_SPEED, 0, BY_CODE);
 /* A map: the keys of a sweep over its second key (rows), without continuation (a map classifies states;
@@ -408,16 +409,7 @@ static const gr__keydef sweep_speed_item = POSITIVE("from", GR_Q_ANGULAR_SPEED, 
 static const gr__keydef map_keys[] = {
     NAME("name", GR__REQ, AT(gr_sweep_spec_t, name)),
     TEXT("param", GR__REQ, AT(gr_sweep_spec_t, param)),
-    TEXT("from", 0, AT(gr_sweep_spec_t, from_text)),
-    TEXT("to", 0, AT(gr_sweep_spec_t, to_text)),
-    TEXT("step", 0, AT(gr_sweep_spec_t, step_text)),
-    KIND("values", GR__K_LIST, 0),
-    REVS("revs", GR__LO_GT, "must be > 0 and <= 1e6", AT(gr_sweep_spec_t, revs)),
-    REVS("transient_revs", GR__LO_GE, "must be >= 0 and <= 1e6", AT(gr_sweep_spec_t, transient_revs)),
-    TEXT("probe", 0, AT(gr_sweep_spec_t, probe), SRC_AT(gr_sweep_spec_t, probe_src)),
-    BOOL("lyapunov", 0, AT(gr_sweep_spec_t, lyapunov)),
-    ENUM("method", 0, sweep_method_names, AT(gr_sweep_spec_t, simulate_only)),
-    INT("chunk", 0, 1, 100000, "must be >= 1 and <= 100000", AT(gr_sweep_spec_t, chunk)),
+    SWEEP_POINT_KEYS,
     KIND("speed", GR__K_MAP, GR__REQ),
 };
 static const gr__keydef map_speed_keys[] = {

@@ -124,18 +124,7 @@ static gr_status run_row(const char *study_path, const gr_map_spec_t *spec, cons
     /* key "": a speed sweep; the row's value travels in the fixed overrides */
     gr_sweep_param_t origin = {.study_path = study_path, .fixed = rs.ov, .n_fixed = rs.n};
     gr_sweep_request_t req =
-        gr_sweep_request_default(&study, spec->speed_from, spec->speed_to, spec->speed_step);
-    if (rows->revs > 0)
-      req.revs = rows->revs;
-    if (rows->transient_revs > 0)
-      req.transient_revs = rows->transient_revs;
-    if (rows->probe[0])
-      snprintf(req.probe, sizeof req.probe, "%s", rows->probe);
-    if (rows->lyapunov)
-      req.lyapunov_revs = 40;
-    req.method = rows->simulate_only ? GR_SWEEP_METHOD_SIMULATE : GR_SWEEP_METHOD_AUTO;
-    if (rows->chunk > 0)
-      req.chunk_size = (size_t)rows->chunk;
+        gr_sweep_request_from_spec(&study, rows, spec->speed_from, spec->speed_to, spec->speed_step);
     req.jobs = o->jobs;
     req.origin = &origin;
     req.dist = o->dist;

@@ -542,24 +542,13 @@ static gr_status case_sweep(runner_t *r, gr_study_case_t *c, size_t i, gr_error_
   s->step_display = step * s->display_scale;
   gr_sweep_param_t param;
   fill_param(r, c, spec, s->speed, &param);
-  gr_sweep_request_t req = gr_sweep_request_default(&c->study, from, to, step);
+  gr_sweep_request_t req = gr_sweep_request_from_spec(&c->study, spec, from, to, step);
   if (spec->n_values) {
     req.values = list;
     req.n_values = spec->n_values;
   }
-  if (spec->revs > 0)
-    req.revs = spec->revs;
-  if (spec->transient_revs > 0)
-    req.transient_revs = spec->transient_revs;
-  if (spec->probe[0])
-    snprintf(req.probe, sizeof req.probe, "%s", spec->probe);
-  if (spec->lyapunov)
-    req.lyapunov_revs = 40;
-  req.method = spec->simulate_only ? GR_SWEEP_METHOD_SIMULATE : GR_SWEEP_METHOD_AUTO;
   req.spill = true;
   req.jobs = r->opt->jobs;
-  if (spec->chunk > 0)
-    req.chunk_size = (size_t)spec->chunk;
   req.origin = &param;
   req.dist = r->opt->dist;
   req.journal = r->opt->journal;

@@ -21,6 +21,8 @@ double gr_study_check_speed(const gr_study_t *study) {
   }
   for (size_t s = 0; s < a->n_snapshots; ++s)
     w = fmax(w, a->snapshots[s]);
+  for (size_t m = 0; m < a->n_maps; ++m)
+    w = fmax(w, a->maps[m].speed_to);
   return w;
 }
 

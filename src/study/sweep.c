@@ -48,6 +48,23 @@ gr_sweep_request_t gr_sweep_request_default(const gr_study_t *study, double from
   return r;
 }
 
+gr_sweep_request_t gr_sweep_request_from_spec(const gr_study_t *study, const gr_sweep_spec_t *spec,
+                                              double from, double to, double step) {
+  gr_sweep_request_t req = gr_sweep_request_default(study, from, to, step);
+  if (spec->revs > 0)
+    req.revs = spec->revs;
+  if (spec->transient_revs > 0)
+    req.transient_revs = spec->transient_revs;
+  if (spec->probe[0])
+    snprintf(req.probe, sizeof req.probe, "%s", spec->probe);
+  if (spec->lyapunov)
+    req.lyapunov_revs = 40;
+  req.method = spec->simulate_only ? GR_SWEEP_METHOD_SIMULATE : GR_SWEEP_METHOD_AUTO;
+  if (spec->chunk > 0)
+    req.chunk_size = (size_t)spec->chunk;
+  return req;
+}
+
 const char *gr_section_kind_name(gr_section_kind kind) {
   static const char *const names[] = {
       [GR_SECTION_AUTO] = "auto", [GR_SECTION_STROBE] = "stroboscopic", [GR_SECTION_MAXIMA] = "maxima"};
