@@ -270,12 +270,28 @@ static gr_status state_keys(gr_plot_chart_t *c, const bool *present, gr_error_t 
   return st;
 }
 
-/* Up to 5 nice levels strictly inside the finite range of v. */
-static size_t auto_levels(const double *v, size_t n, double *levels) {
-  double lo = INFINITY, hi = -INFINITY;
+/* The smallest and largest finite value of v (INFINITY and -INFINITY when there is none). */
+static void finite_range(const double *v, size_t n, double *lo, double *hi) {
+  *lo = INFINITY, *hi = -INFINITY;
   for (size_t i = 0; i < n; ++i)
     if (isfinite(v[i]))
-      lo = fmin(lo, v[i]), hi = fmax(hi, v[i]);
+      *lo = fmin(*lo, v[i]), *hi = fmax(*hi, v[i]);
+}
+
+/* Writes a map's chart once everything is on it, and frees the chart and its cell colours. */
+static gr_status finish_map(gr_plot_chart_t *c, gr_status st, uint32_t *argb, const char *base,
+                            gr_error_t *err) {
+  if (st == GR_OK)
+    st = gr_plot_chart_write(c, base, err);
+  gr_plot_chart_free(c);
+  free(argb);
+  return st;
+}
+
+/* Up to 5 nice levels strictly inside the finite range of v. */
+static size_t auto_levels(const double *v, size_t n, double *levels) {
+  double lo, hi;
+  finite_range(v, n, &lo, &hi);
   if (!(hi > lo))
     return 0;
   double ticks[16];
@@ -359,11 +375,7 @@ gr_status gr_plot_state_map(const gr_plot_state_map_t *data, const gr_plot_optio
   }
   if (st == GR_OK && data->flag)
     st = add_flags(c, data, err);
-  if (st == GR_OK)
-    st = gr_plot_chart_write(c, base, err);
-  gr_plot_chart_free(c);
-  free(argb);
-  return st;
+  return finish_map(c, st, argb, base, err);
 }
 
 /* ---- 12. value map ------------------------------------------------------------------------------- */
@@ -378,10 +390,8 @@ gr_status gr_plot_value_map(const gr_plot_value_map_t *data, const gr_plot_optio
   if (st != GR_OK)
     return st;
   const size_t n = data->nx * data->ny;
-  double lo = INFINITY, hi = -INFINITY;
-  for (size_t i = 0; i < n; ++i)
-    if (isfinite(data->value[i]))
-      lo = fmin(lo, data->value[i]), hi = fmax(hi, data->value[i]);
+  double lo, hi;
+  finite_range(data->value, n, &lo, &hi);
   if (!(hi > lo)) { /* one value or none: a key of unit width around it */
     const double mid = isfinite(lo) ? lo : 0;
     lo = mid - 0.5, hi = mid + 0.5;
@@ -399,9 +409,5 @@ gr_status gr_plot_value_map(const gr_plot_value_map_t *data, const gr_plot_optio
   if (st == GR_OK && data->zero_label && data->nx > 1 && data->ny > 1 && lo < 0 && hi > 0)
     st = add_contour(c, data->x, data->nx, data->y, data->ny, data->value, 0.0, 2.5, NULL, data->zero_label,
                      err);
-  if (st == GR_OK)
-    st = gr_plot_chart_write(c, base, err);
-  gr_plot_chart_free(c);
-  free(argb);
-  return st;
+  return finish_map(c, st, argb, base, err);
 }
